@@ -106,7 +106,7 @@ def exact_constant_error_deg(gyro, rate_dps, accel_ms2, t_s,
     r = np.asarray(rate_dps, dtype=float)
     if r.ndim == 0:
         r = np.array([float(r), 0.0, 0.0])
-    w = r * DEG
+    w = np.array(r * DEG, dtype=float)
     k = _k(spec, sources, conventions)
     offset = 0.0
     if sources.bias:
@@ -114,6 +114,8 @@ def exact_constant_error_deg(gyro, rate_dps, accel_ms2, t_s,
     if sources.accel:
         offset = offset + accel_sensitivity_rps_per_ms2(spec, conventions) * float(accel_ms2)
     meas = (w + offset) * (1.0 + k)
+    clean_axes = [a for a in range(3) if a not in conventions.disturbed_axes]
+    meas[..., clean_axes] = w[..., clean_axes]
     if conventions.saturate:
         lim = spec.range_dps * DEG
         meas = np.clip(meas, -lim, lim)

@@ -13,12 +13,16 @@ n_samples, sample_times
     Sample count and sample mid-times of a run.
 constant_profile, step_profile, piecewise_linear_profile, successive_axes_profile
     True rate profiles, deg/s, shape (n_samples, 3) (the Signal Builder's role).
+run_options
+    Keyword arguments for simulate from a notebook's flat parameters, validated at once.
 ErrorRun
     Result of one experiment: times, clean and disturbed Euler angles, error.
 simulate
     Run the experiment for a batch of profiles.
 source_breakdown
     The paper's Figs. 5-10: one error source at a time, then all together.
+model_output
+    The paper's Fig. 3: the gyro model's output for a constant input.
 rate_sweep, accel_sweep
     The paper's Figs. 11-17: roll error over time for a range of input rates or accelerations.
 """
@@ -45,6 +49,7 @@ __all__ = [
     "DEFAULT_FS_HZ", "DEFAULT_MINOR_STEPS", "n_samples", "sample_times", "constant_profile",
     "step_profile", "piecewise_linear_profile", "successive_axes_profile", "ErrorRun",
     "simulate", "source_breakdown", "rate_sweep", "accel_sweep", "BREAKDOWN_SOURCES",
+    "model_output", "run_options",
 ]
 
 
@@ -349,3 +354,52 @@ def accel_sweep(gyro, accels_ms2, rate_dps: float, duration_s: float,
     profile = np.broadcast_to(constant_profile(rate_dps, duration_s, fs_hz),
                               (acc.size, n_samples(duration_s, fs_hz), 3))
     return simulate(gyro, profile, acc[:, None], fs_hz, sources=sources, **kwargs)
+
+
+def model_output(gyro, rate_dps, accel_ms2: float, duration_s: float,
+                 fs_hz: float = DEFAULT_FS_HZ, sources: ErrorSources = ErrorSources(),
+                 conventions: Conventions = Conventions(),
+                 seed: "int | np.random.Generator | None" = 0):
+    """The gyro model's output for a constant true rate (Fig. 3).
+
+    Returns
+    -------
+    t_s : ndarray, shape (n_samples,)
+        Sample mid-times.
+    input_dps, output_dps : ndarray, shape (n_samples, 3)
+        True and measured rates, deg/s.
+    """
+    spec = resolve_gyro(gyro)
+    profile = constant_profile(rate_dps, duration_s, fs_hz)
+    out = measure(spec, profile * DEG, accel_ms2, fs_hz, sources, conventions, seed) * RAD
+    return sample_times(duration_s, fs_hz), profile, out
+
+
+def run_options(span: str = "full", bias_fraction: float = 1.0,
+                scale_factor_fraction: float = 1.0, accel_sensitivity_fraction: float = 1.0,
+                noise: str = "sqrt_fs", saturate: bool = True, bandlimit: bool = False,
+                disturbed_axes=(0, 1, 2), minor_steps: int = DEFAULT_MINOR_STEPS, taylor_order: int | None = None,
+                coning: bool = True, seed: int = 0) -> dict:
+    """Keyword arguments for simulate() and the sweeps, from flat (papermill) parameters.
+
+    Everything is validated here, so a notebook with an impossible value stops in its first
+    cell after the parameters, with a ValueError naming the parameter.
+
+    Returns
+    -------
+    dict with keys conventions, minor_steps, order, coning, seed.
+    """
+    conv = Conventions(span=span, bias_fraction=bias_fraction,
+                       scale_factor_fraction=scale_factor_fraction,
+                       accel_sensitivity_fraction=accel_sensitivity_fraction, noise=noise,
+                       saturate=bool(saturate), bandlimit=bool(bandlimit),
+                       disturbed_axes=tuple(disturbed_axes))
+    if isinstance(minor_steps, bool) or not isinstance(minor_steps, (int, np.integer)) \
+            or minor_steps < 1:
+        raise ValueError(f"minor_steps: must be an integer >= 1, got {minor_steps!r}")
+    if taylor_order is not None:
+        attitude.quaternion_increments(np.zeros(3), taylor_order)  # validates the order
+    if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
+        raise ValueError(f"seed: must be an integer >= 0, got {seed!r}")
+    return dict(conventions=conv, minor_steps=int(minor_steps), order=taylor_order,
+                coning=bool(coning), seed=int(seed))

@@ -183,6 +183,10 @@ class Conventions:
         transform, scipy.signal.butter(1, ...)). Default False: the paper's Eq. 1 has no dynamics.
     g_ms2 : float
         The g of the acceleration sensitivity, m/s^2. Default G0 = 9.80665.
+    disturbed_axes : tuple of int
+        The body axes (0 roll, 1 pitch, 2 yaw) whose gyros carry the errors of Eq. 1; the others
+        pass the true rate unchanged. Default (0, 1, 2): the paper's single three-axis gyro
+        block disturbs every axis. (0,) isolates the roll channel completely.
     """
 
     span: str = "full"
@@ -193,6 +197,7 @@ class Conventions:
     saturate: bool = True
     bandlimit: bool = False
     g_ms2: float = G0
+    disturbed_axes: tuple = (0, 1, 2)
 
     def __post_init__(self):
         if self.span not in SPAN_CONVENTIONS:
@@ -206,6 +211,11 @@ class Conventions:
                 raise ValueError(f"{f}: must be in [-1, 1], got {v!r}")
         if not (np.isfinite(self.g_ms2) and self.g_ms2 > 0):
             raise ValueError(f"g_ms2: must be > 0, got {self.g_ms2!r}")
+        axes = tuple(self.disturbed_axes)
+        if not axes or len(set(axes)) != len(axes) or any(a not in (0, 1, 2) for a in axes):
+            raise ValueError(f"disturbed_axes: must be distinct axes among 0, 1, 2, got "
+                             f"{self.disturbed_axes!r}")
+        object.__setattr__(self, "disturbed_axes", tuple(sorted(int(a) for a in axes)))
 
     def replace(self, **changes) -> "Conventions":
         """A copy with some fields changed (validated)."""
@@ -410,6 +420,9 @@ def measure(spec: GyroSpec, rate_rps: np.ndarray, accel_ms2: "np.ndarray | float
             # start in steady state at the first sample, so a constant input passes unchanged
             zi = signal.lfilter_zi(b, a)[0] * out[..., :1, :]  # shape (..., 1, 3)
             out = signal.lfilter(b, a, out, axis=-2, zi=zi)[0]
+    if conventions.disturbed_axes != (0, 1, 2):
+        clean = [a for a in range(3) if a not in conventions.disturbed_axes]
+        out[..., clean] = rate[..., clean]
     if conventions.saturate:
         lim = spec.range_dps * DEG
         np.clip(out, -lim, lim, out=out)
