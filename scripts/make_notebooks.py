@@ -1,4 +1,5 @@
-"""Write the figure notebooks notebooks/fig03.ipynb, fig05.ipynb ... fig17.ipynb.
+"""Write the figure notebooks notebooks/fig03.ipynb, fig05.ipynb ... fig17.ipynb and
+notebooks/discrepancies.ipynb.
 
     python scripts/make_notebooks.py          # (re)write them
     python scripts/make_notebooks.py --check  # exit 1 if a committed notebook differs
@@ -296,10 +297,100 @@ own noise realisation where noise is on.
     return nb_from(cells)
 
 
+DISCREPANCIES_HEADER = """# Why the published numbers differ: the paper's unstated set-up, tested
+
+A face-value reproduction (Table 1 as printed, span = 2 x range, 10 s, the library's defaults)
+matches **none** of the 20 numbers the paper quotes. This notebook finds out why, the way a
+reproduction paper would: each unstated choice is a hypothesis, a hypothesis may have at most one
+free factor, the factor is fitted on part of the numbers (the three bias numbers of Figs. 5-7),
+and the hypothesis is judged by how many of the **other** numbers it predicts within 5 %.
+
+Hypotheses (gyro_attitude.comparison.HYPOTHESES):
+- **H0** face value.
+- **H1** "span" read as the one-sided range R instead of the whole interval 2R.
+- **H2** one free factor c on every deterministic error (as if the runs lasted c x 10 s, or as
+  if c times the datasheet maxima were realised; for the quoted numbers the two are the same).
+- **H3** H1 and H2 together.
+- **H4** H3 with the errors on the roll gyro only (no cross-axis coupling).
+
+Then: what each single-source number implies about B, S or dK/K under the best hypothesis (two
+figures implying different values of one datasheet parameter contradict each other), what the
+single noise realisations say about the noise convention, and the comparison table
+results/comparison.csv / .md with the chosen explanation in its `explained` column.
+
+Inputs: the figure notebooks' results/fig*.csv (this notebook runs after them in `make figures`)
+and results/three_axes.csv for the three-axes claim."""
+
+DISCREPANCIES_PARAMS = """\
+results_dir = "../results"
+explanation = "H3 span = range + time scale"   # a name from comparison.HYPOTHESES
+figure_path = "../figures/discrepancies"
+comparison_csv = "../results/comparison.csv"
+comparison_md = "../results/comparison.md"
+hypotheses_csv = "../results/hypotheses.csv"
+"""
+
+
+def discrepancies():
+    cells = [
+        new_markdown_cell(DISCREPANCIES_HEADER),
+        new_code_cell("import pandas as pd\nfrom IPython.display import Image, Markdown, display\n\n"
+                      "from gyro_attitude import comparison, discrepancies, plotting, report"),
+        parameters_cell(DISCREPANCIES_PARAMS),
+        new_code_cell(
+            'h = comparison.hypothesis(explanation)\n'
+            'values = discrepancies.reproduced_values(results_dir)\n'
+            'published = discrepancies.published_numbers()\n'
+            'hyp_rows = discrepancies.hypothesis_rows(published)\n'
+            'c = next(r["time_scale"] for r in hyp_rows if r["hypothesis"] == explanation)\n'
+            'table = pd.DataFrame([{k: v for k, v in r.items() if not k.startswith("_")}\n'
+            '                      for r in hyp_rows])\n'
+            'report.atomic_write_text(hypotheses_csv,\n'
+            '                         table.to_csv(index=False, float_format="%.10g"))\n'
+            'table'),
+        new_markdown_cell("## published / reproduced per id, under each hypothesis\n"
+                          "The shaded band is +-5 %. Each hypothesis' factor is fitted on the "
+                          "three bias numbers only; every other point is a prediction. H0 is "
+                          "the figure notebooks' simulated values (noise included); the others "
+                          "are the exact noise-free closed forms."),
+        new_code_cell(
+            'ratios = {"H0 face value (simulated)": {i: published[i] / values[i] for i in published}}\n'
+            'ratios.update({r["hypothesis"]: r["_evaluation"]["ratio"] for r in hyp_rows[1:]})\n'
+            'fig = plotting.plot_ratios(list(published), ratios,\n'
+            '                           "published / reproduced: face value and four explanations")\n'
+            'png, svg = plotting.savefig(fig, figure_path)\n'
+            'display(Image(filename=png))'),
+        new_markdown_cell("## What each number implies about the datasheet, under the explanation\n"
+                          "First order: a single-source error -x t read with t = c x 10 s. A "
+                          "ratio of 1 means the number agrees with Table 1 under the explanation."),
+        new_code_cell('implied = discrepancies.implied_parameters(h, c, published)\n'
+                      'pd.DataFrame(implied).T'),
+        new_markdown_cell("## What the single noise realisations say\n"
+                          "Published minus the explanation's noise-free value, in noise sigmas, "
+                          "for each noise discretisation of gyro_attitude.sensors.NOISE_CONVENTIONS."),
+        new_code_cell('noise_rows = discrepancies.noise_deviation_rows(h, c, published)\n'
+                      'pd.DataFrame(noise_rows)'),
+        new_markdown_cell("## The comparison table\nWritten to results/comparison.csv and "
+                          "results/comparison.md."),
+        new_code_cell(
+            'explained = discrepancies.explained_values(h, c, published)\n'
+            'notes = discrepancies.notes_for(values, explained, h, c, published)\n'
+            'rows = comparison.build_table(values, explained, notes)\n'
+            'summary = discrepancies.write_comparison(rows, comparison_csv, comparison_md, h, c)\n'
+            'display(Markdown(f"**{summary}**"))\n'
+            'pd.DataFrame(rows)[["id", "published", "reproduced", "explained", "status"]]'),
+        new_markdown_cell("## Conclusion"),
+        new_code_cell('display(Markdown(discrepancies.conclusion_markdown(hyp_rows, rows, h, c,\n'
+                      '                                                   noise_rows)))'),
+    ]
+    return nb_from(cells)
+
+
 def all_notebooks():
     out = {"fig03": fig03()}
     out.update({f: breakdown(f) for f in BREAKDOWN})
     out.update({f: surface(f) for f in SURFACE})
+    out["discrepancies"] = discrepancies()
     return dict(sorted(out.items()))
 
 

@@ -14,7 +14,7 @@ REL_TOL, NOISE_BAND_SIGMA
     The rule's thresholds: 5 % at face value; the +-3 sigma noise band for noise-dominated values.
 case_closed_form_deg, case_simulated_deg, case_noise_sigma_deg
     One id's value: exact noise-free closed form, full simulation (one seeded run), noise std.
-Hypothesis, HYPOTHESES, fit_time_scale, evaluate_hypothesis
+Hypothesis, HYPOTHESES, hypothesis, fit_time_scale, evaluate_hypothesis
     Explanations of the paper's numbers, with free factors fitted on some ids and predicted on
     the others.
 status_of
@@ -39,7 +39,7 @@ from .sensors import Conventions, ErrorSources
 
 __all__ = ["Case", "CASES", "REL_TOL", "NOISE_BAND_SIGMA", "PAPER_DURATION_S",
            "case_closed_form_deg", "case_simulated_deg", "case_noise_sigma_deg", "Hypothesis",
-           "HYPOTHESES", "fit_time_scale", "evaluate_hypothesis", "status_of",
+           "HYPOTHESES", "hypothesis", "fit_time_scale", "evaluate_hypothesis", "status_of",
            "claim_verdicts", "build_table", "TABLE_COLUMNS"]
 
 REL_TOL = 0.05           # "reproduced": within 5 % of the published value (issue 4)
@@ -166,6 +166,14 @@ HYPOTHESES = (
                Conventions(span="range", disturbed_axes=(0,)), fit_time_scale=True,
                train=BIAS_IDS),
 )
+
+
+def hypothesis(name: str) -> Hypothesis:
+    """A hypothesis of HYPOTHESES by name (ValueError naming the allowed ones)."""
+    for h in HYPOTHESES:
+        if h.name == name:
+            return h
+    raise ValueError(f"explanation: must be one of {[h.name for h in HYPOTHESES]}, got {name!r}")
 
 
 def fit_time_scale(published: Mapping[str, float], conventions: Conventions,

@@ -21,6 +21,8 @@ plot_breakdown
     Figs. 5-10: roll error vs time per error source, with a noise band.
 plot_surface
     Figs. 11-17: roll error over time and a swept input, with the final-time slice.
+plot_ratios
+    published / reproduced per id under several hypotheses, on a log axis.
 """
 
 from __future__ import annotations
@@ -36,7 +38,8 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 __all__ = ["OKABE_ITO", "GYRO_COLOURS", "SOURCE_COLOURS", "SOURCE_LABELS", "use_style",
-           "savefig", "mark_published", "plot_model_output", "plot_breakdown", "plot_surface"]
+           "savefig", "mark_published", "plot_model_output", "plot_breakdown", "plot_surface",
+           "plot_ratios"]
 
 OKABE_ITO = {
     "black": "#000000", "orange": "#E69F00", "sky": "#56B4E9", "green": "#009E73",
@@ -214,5 +217,43 @@ def plot_surface(t_s: np.ndarray, x: np.ndarray, error_deg: np.ndarray, x_label:
     ax.set_title("final-time slice", loc="left")
     ax.legend(loc="best")
     fig.suptitle(title)
+    fig.tight_layout()
+    return fig
+
+
+def plot_ratios(ids: Sequence[str], ratios: Mapping[str, Mapping[str, float]], title: str,
+                tolerance: float = 0.05):
+    """published / reproduced per id (rows) for each hypothesis (markers), log x axis.
+
+    Parameters
+    ----------
+    ids : sequence of str
+    ratios : mapping hypothesis name -> mapping id -> ratio
+    tolerance : float
+        Half-width of the shaded "agrees" band around 1.
+    """
+    markers = "osD^vP"
+    colours = [OKABE_ITO[k] for k in ("black", "vermillion", "blue", "green", "purple",
+                                      "orange")]
+    fig, ax = plt.subplots(figsize=(8, 0.32 * len(ids) + 1.6))
+    y = np.arange(len(ids))[::-1]
+    ax.axvspan(1 - tolerance, 1 + tolerance, color=OKABE_ITO["sky"], alpha=0.3, lw=0,
+               label=f"within {tolerance:.0%}")
+    ax.axvline(1.0, color="black", lw=0.8)
+    n = len(ratios)
+    for k, (name, r) in enumerate(ratios.items()):
+        vals = np.array([abs(r[i]) for i in ids])
+        neg = np.array([r[i] < 0 for i in ids])
+        off = (k - (n - 1) / 2) * 0.12
+        ax.plot(vals, y + off, marker=markers[k % len(markers)], ls="none", ms=5,
+                color=colours[k % len(colours)], label=name)
+        if neg.any():
+            ax.plot(vals[neg], (y + off)[neg], marker="x", ls="none", ms=8, color="black")
+    ax.set_xscale("log")
+    ax.set_yticks(y)
+    ax.set_yticklabels(ids, fontsize=7.5)
+    ax.set_xlabel("published / reproduced (|ratio|; x = opposite sign)")
+    ax.set_title(title, loc="left")
+    ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0))
     fig.tight_layout()
     return fig
