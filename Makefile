@@ -14,10 +14,14 @@ LIB := $(shell find lib/gyro_attitude -name '*.py' -o -name '*.csv' | sort)
 FIG_NOTEBOOKS := $(sort $(wildcard notebooks/fig*.ipynb))
 # run after the figure notebooks: they read results/fig*.csv
 LATE_NOTEBOOKS := $(filter $(wildcard notebooks/*.ipynb),notebooks/discrepancies.ipynb)
-EXTRA_NOTEBOOKS := $(filter-out $(FIG_NOTEBOOKS) $(LATE_NOTEBOOKS),$(sort $(wildcard notebooks/*.ipynb)))
+BUDGET_NOTEBOOK := notebooks/error_budget.ipynb
+EXTRA_NOTEBOOKS := $(filter-out $(FIG_NOTEBOOKS) $(LATE_NOTEBOOKS) $(BUDGET_NOTEBOOK),$(sort $(wildcard notebooks/*.ipynb)))
 EXECUTED = $(patsubst notebooks/%,results/notebooks/%,$(1))
+# the error budget runs once per Table 1 gyro in `make figures`
+BUDGET_GYROS := MEMS FOG laser
+BUDGETS := $(if $(wildcard $(BUDGET_NOTEBOOK)),$(foreach g,$(BUDGET_GYROS),results/notebooks/budget-$(g).ipynb))
 
-.PHONY: help env test figures bench clean
+.PHONY: help env test figures bench budget clean
 help:  ## list the targets
 	@grep -E '^[a-zA-Z_%.-]+:.*## ' $(MAKEFILE_LIST) | sed -E 's/:.*## /\t/' | sort
 
@@ -39,13 +43,25 @@ test: $(STAMP)  ## run the test suite (creates the environment first if needed)
 bench: $(STAMP)  ## throughput and peak memory of the attitude integrator vs a scipy baseline
 	$(PY) scripts/bench.py
 
-figures: $(call EXECUTED,$(FIG_NOTEBOOKS) $(EXTRA_NOTEBOOKS) $(LATE_NOTEBOOKS))  ## run every notebook: figures/, results/
+figures: $(call EXECUTED,$(FIG_NOTEBOOKS) $(EXTRA_NOTEBOOKS) $(LATE_NOTEBOOKS)) $(BUDGETS)  ## run every notebook: figures/, results/
 
 # One target per notebook: reruns when it, the library or the environment changed.
 results/notebooks/%.ipynb: notebooks/%.ipynb $(LIB) scripts/run_notebook.py $(STAMP)
 	@$(PY) scripts/run_notebook.py $< $@ --kernel $(KERNEL)
 
 $(call EXECUTED,$(LATE_NOTEBOOKS)): $(call EXECUTED,$(FIG_NOTEBOOKS) $(EXTRA_NOTEBOOKS))
+
+results/notebooks/budget-%.ipynb: $(BUDGET_NOTEBOOK) $(LIB) scripts/run_notebook.py $(STAMP)
+	@$(PY) scripts/run_notebook.py $< $@ --kernel $(KERNEL) -p gyro $* \
+	  -p figure_path ../figures/budget-$* -p results_path ../results/budget-$*.csv
+
+# make budget GYRO=path/to/gyro.json: figures/budget-<name>.png, results/budget-<name>.csv
+budget: $(STAMP)  ## error budget of your own gyro: make budget GYRO=path/to/gyro.json
+	@test -n "$(GYRO)" || { echo "usage: make budget GYRO=path/to/gyro.json" >&2; exit 2; }
+	@test -f "$(GYRO)" || { echo "budget: no such file: $(GYRO)" >&2; exit 2; }
+	@$(PY) scripts/run_notebook.py $(BUDGET_NOTEBOOK) \
+	  results/notebooks/budget-$(basename $(notdir $(GYRO))).ipynb --kernel $(KERNEL) \
+	  -p gyro $(abspath $(GYRO))
 
 clean:  ## remove what make generates (figures, results, executed notebooks); keeps .venv
 	rm -rf results/notebooks figures/*.png figures/*.svg results/*.csv results/*.md

@@ -38,7 +38,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 __all__ = ["OKABE_ITO", "GYRO_COLOURS", "SOURCE_COLOURS", "SOURCE_LABELS", "use_style",
-           "savefig", "mark_published", "plot_model_output", "plot_breakdown", "plot_surface",
+           "PUBLISHED_STYLE", "savefig", "mark_published", "plot_model_output", "plot_breakdown", "plot_surface",
            "plot_ratios"]
 
 OKABE_ITO = {
