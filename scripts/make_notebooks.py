@@ -328,6 +328,7 @@ figure_path = "../figures/discrepancies"
 comparison_csv = "../results/comparison.csv"
 comparison_md = "../results/comparison.md"
 hypotheses_csv = "../results/hypotheses.csv"
+readme_path = "../README.md"     # its comparison-summary block is rewritten; None: leave it
 """
 
 
@@ -378,6 +379,8 @@ def discrepancies():
             'rows = comparison.build_table(values, explained, notes)\n'
             'summary = discrepancies.write_comparison(rows, comparison_csv, comparison_md, h, c)\n'
             'display(Markdown(f"**{summary}**"))\n'
+            'if readme_path:\n'
+            '    report.update_marked_block(readme_path, "comparison-summary", summary)\n'
             'pd.DataFrame(rows)[["id", "published", "reproduced", "explained", "status"]]'),
         new_markdown_cell("## Conclusion"),
         new_code_cell('display(Markdown(discrepancies.conclusion_markdown(hyp_rows, rows, h, c,\n'

@@ -35,7 +35,7 @@ from .published import load_published
 
 __all__ = ["SOURCE_IDS", "breakdown_rows", "sweep_rows", "noise_bands", "write_rows",
            "read_rows", "format_value", "comparison_markdown", "atomic_write_text",
-           "published_marks", "SWEEP_POINTS"]
+           "published_marks", "SWEEP_POINTS", "update_marked_block"]
 
 SOURCE_IDS = {"bias": "bias", "accel": "accel", "noise": "noise", "scale_factor": "scale",
               "all": "total"}
@@ -252,3 +252,21 @@ def model_output_markdown(rows: Iterable[Mapping]) -> str:
                          f"{std[g] / std['mems']:.3g}); the paper says laser and FOG are both "
                          "less noisy than MEMS")
     return "\n".join(lines)
+
+
+def update_marked_block(path: "str | Path", name: str, text: str) -> bool:
+    """Replace the text between <!-- name:start --> and <!-- name:end --> in a file.
+
+    Used to keep the README's comparison summary equal to the table's, computed. Returns
+    whether the file changed; raises ValueError if the markers are missing.
+    """
+    path = Path(path)
+    old = path.read_text()
+    start, end = f"<!-- {name}:start -->", f"<!-- {name}:end -->"
+    i, j = old.find(start), old.find(end)
+    if i < 0 or j < i:
+        raise ValueError(f"path: {str(path)!r} has no {start} ... {end} block")
+    new = old[:i + len(start)] + "\n" + text.strip() + "\n" + old[j:]
+    if new != old:
+        atomic_write_text(path, new)
+    return new != old
