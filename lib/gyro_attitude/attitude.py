@@ -255,7 +255,12 @@ def integrate(increments: np.ndarray, minor_steps: int = 1, order: int | None = 
     inc = _check_increments(increments, minor_steps)
     lead = inc.shape[:-2]
     n_up = inc.shape[-2] // minor_steps
-    q = np.broadcast_to(IDENTITY if q0 is None else np.asarray(q0, float), lead + (4,)).copy()
+    try:
+        q = np.broadcast_to(IDENTITY if q0 is None else np.asarray(q0, float),
+                            lead + (4,)).copy()
+    except ValueError:
+        raise ValueError(f"q0: must have shape (4,) or {lead + (4,)}, got "
+                         f"{np.shape(q0)}") from None
     if q.shape[-1] != 4 or not np.all(np.isfinite(q)) or not np.all(q.any(axis=-1)):
         raise ValueError("q0: must be finite, non-zero, with shape (4,) or (..., 4)")
     q /= np.linalg.norm(q, axis=-1, keepdims=True)
@@ -335,7 +340,11 @@ def dcm_to_euler(r: np.ndarray) -> np.ndarray:
     r = np.asarray(r, dtype=float)
     roll = np.arctan2(r[..., 1, 2], r[..., 2, 2])
     pitch = np.arcsin(np.clip(-r[..., 0, 2], -1.0, 1.0))
-    yaw = np.arctan2(r[..., 0, 1], r[..., 0, 0])
+    # yaw = arctan2(r12, r11) written through roll (Rz(yaw) = Ry(pitch)^T Rx(roll)^T R): the same
+    # angle, but it stays consistent with roll at +-90 deg pitch, where r12, r11, r23, r33 are
+    # rounding noise and roll and yaw computed separately do not rebuild R
+    sr, cr = np.sin(roll), np.cos(roll)
+    yaw = np.arctan2(sr * r[..., 2, 0] - cr * r[..., 1, 0], cr * r[..., 1, 1] - sr * r[..., 2, 1])
     return np.stack([roll, pitch, yaw], axis=-1)
 
 
@@ -347,10 +356,12 @@ def quat_to_euler(q: np.ndarray) -> np.ndarray:
 def wrap_rad(angle: np.ndarray) -> np.ndarray:
     """Angles wrapped to (-pi, pi]."""
     a = np.asarray(angle, dtype=float)
-    return np.pi - np.mod(np.pi - a, 2 * np.pi)
+    w = np.pi - np.mod(np.pi - a, 2 * np.pi)
+    return w + 2 * np.pi * (w == -np.pi)      # np.mod can round up to 2 pi just above pi
 
 
 def wrap_deg(angle_deg: np.ndarray) -> np.ndarray:
     """Angles wrapped to (-180, 180] degrees."""
     a = np.asarray(angle_deg, dtype=float)
-    return 180.0 - np.mod(180.0 - a, 360.0)
+    w = 180.0 - np.mod(180.0 - a, 360.0)
+    return w + 360.0 * (w == -180.0)          # np.mod can round up to 360 just above 180

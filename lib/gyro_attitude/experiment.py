@@ -68,7 +68,8 @@ def sample_times(duration_s: float, fs_hz: float) -> np.ndarray:
     """Mid-times (k + 1/2) / fs of the samples, s, shape (n_samples,).
 
     A sample is the mean rate over its interval (a rate-integrating gyro); sampling a
-    piecewise-linear profile at the mid-times gives the exact angle increments.
+    piecewise-linear profile at the mid-times gives the exact angle increments when its knots
+    fall on sample boundaries (multiples of 1/fs).
     """
     return (np.arange(n_samples(duration_s, fs_hz)) + 0.5) / fs_hz
 

@@ -36,7 +36,7 @@ from pathlib import Path
 from typing import Mapping
 
 import numpy as np
-from scipy import signal
+
 
 from .units import DEG, G0, PERCENT
 
@@ -181,6 +181,8 @@ class Conventions:
     bandlimit : bool
         Pass the output through a first-order low-pass at the gyro's bandwidth (bilinear
         transform, scipy.signal.butter(1, ...)). Default False: the paper's Eq. 1 has no dynamics.
+        A bandwidth at or above the Nyquist frequency fs/2 (the laser's 500 Hz at 1 kHz) leaves
+        the samples unfiltered: the sampled band is already inside the gyro's.
     g_ms2 : float
         The g of the acceleration sensitivity, m/s^2. Default G0 = 9.80665.
     disturbed_axes : tuple of int
@@ -200,18 +202,21 @@ class Conventions:
     disturbed_axes: tuple = (0, 1, 2)
 
     def __post_init__(self):
-        if self.span not in SPAN_CONVENTIONS:
+        if not isinstance(self.span, str) or self.span not in SPAN_CONVENTIONS:
             raise ValueError(f"span: must be one of {sorted(SPAN_CONVENTIONS)}, got {self.span!r}")
-        if self.noise not in NOISE_CONVENTIONS:
+        if not isinstance(self.noise, str) or self.noise not in NOISE_CONVENTIONS:
             raise ValueError(
                 f"noise: must be one of {sorted(NOISE_CONVENTIONS)}, got {self.noise!r}")
         for f in ("bias_fraction", "scale_factor_fraction", "accel_sensitivity_fraction"):
             v = getattr(self, f)
-            if not (np.isfinite(v) and -1.0 <= v <= 1.0):
+            if not (_is_real(v) and np.isfinite(v) and -1.0 <= v <= 1.0):
                 raise ValueError(f"{f}: must be in [-1, 1], got {v!r}")
-        if not (np.isfinite(self.g_ms2) and self.g_ms2 > 0):
+        if not (_is_real(self.g_ms2) and np.isfinite(self.g_ms2) and self.g_ms2 > 0):
             raise ValueError(f"g_ms2: must be > 0, got {self.g_ms2!r}")
-        axes = tuple(self.disturbed_axes)
+        try:
+            axes = tuple(self.disturbed_axes)
+        except TypeError:
+            axes = ()
         if not axes or len(set(axes)) != len(axes) or any(a not in (0, 1, 2) for a in axes):
             raise ValueError(f"disturbed_axes: must be distinct axes among 0, 1, 2, got "
                              f"{self.disturbed_axes!r}")
@@ -220,6 +225,11 @@ class Conventions:
     def replace(self, **changes) -> "Conventions":
         """A copy with some fields changed (validated)."""
         return dataclasses.replace(self, **changes)
+
+
+def _is_real(v) -> bool:
+    """A real scalar (so that np.isfinite and comparisons neither raise TypeError nor broadcast)."""
+    return isinstance(v, (int, float, np.integer, np.floating))
 
 
 # --------------------------------------------------------------------------- specs
@@ -416,6 +426,7 @@ def measure(spec: GyroSpec, rate_rps: np.ndarray, accel_ms2: "np.ndarray | float
     if conventions.bandlimit:
         wn = spec.bandwidth_Hz / (fs_hz / 2.0)
         if wn < 1.0:
+            from scipy import signal  # lazy: scipy.signal costs ~0.6 s to import
             b, a = signal.butter(1, wn)
             # start in steady state at the first sample, so a constant input passes unchanged
             zi = signal.lfilter_zi(b, a)[0] * out[..., :1, :]  # shape (..., 1, 3)
