@@ -9,7 +9,7 @@ VENV := .venv
 PY := $(VENV)/bin/python
 STAMP := $(VENV)/.installed
 KERNEL := gyro-attitude
-LIB := $(shell find lib/gyro_attitude -name '*.py' -o -name '*.csv' | sort)
+LIB := $(shell find lib/gyro_attitude -name '*.py' -o -name '*.csv' -o -name '*.json' | sort)
 
 FIG_NOTEBOOKS := $(sort $(wildcard notebooks/fig*.ipynb))
 # run after the figure notebooks: they read results/fig*.csv

@@ -29,12 +29,12 @@ Error = attitude from clean rates minus attitude from gyro output, roll channel,
 (-180, 180] deg."""
 
 COMMON_PARAMS = """\
-fs_hz = 1000.0            # gyro sample rate = minor-step rate [Hz]
+fs_hz = 1000.0            # gyro sample rate, also the minor-step rate [Hz]
 minor_steps = 4           # minor steps per attitude update (Savage's l)
 taylor_order = None       # None: exact quaternion update; even int: Taylor truncation (Eq. 23)
 coning = True             # include the coning term beta (Eq. 16)
 seed = {seed}                  # noise seed
-span = "full"             # "full": span = 2 x range; "range": span = range
+span = "full"             # "full": span is 2 x range; "range": span is the range
 bias_fraction = 1.0       # realised bias / datasheet maximum, in [-1, 1]
 scale_factor_fraction = 1.0   # realised dK/K / datasheet maximum, in [-1, 1]
 noise = "sqrt_fs"         # noise discretisation, see gyro_attitude.sensors.NOISE_CONVENTIONS
@@ -323,7 +323,7 @@ and results/three_axes.csv for the three-axes claim."""
 
 DISCREPANCIES_PARAMS = """\
 results_dir = "../results"
-explanation = "H3 span = range + time scale"   # a name from comparison.HYPOTHESES
+explanation = "H3 span as range + time scale"   # a name from comparison.HYPOTHESES
 figure_path = "../figures/discrepancies"
 comparison_csv = "../results/comparison.csv"
 comparison_md = "../results/comparison.md"

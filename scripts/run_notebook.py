@@ -24,6 +24,8 @@ def scrub(nb):
     nb.metadata.pop("papermill", None)
     nb.metadata.pop("widgets", None)
     for cell in nb.cells:
+        if "injected-parameters" in cell.metadata.get("tags", []):
+            cell["id"] = "injected-parameters"     # papermill gives it a random id
         cell.metadata.pop("papermill", None)
         cell.metadata.pop("execution", None)
         if cell.cell_type == "code":
@@ -48,7 +50,7 @@ def main(argv=None):
     os.environ.setdefault("PYTHONHASHSEED", "0")
     os.environ["MPLBACKEND"] = "Agg"
     t0 = time.perf_counter()
-    print(f"[start] {src}", flush=True)
+    print(f"[start] {src} -> {dst}", flush=True)
     try:
         nb = pm.execute_notebook(str(src), str(tmp), parameters=params, kernel_name=args.kernel,
                                  cwd=str(src.parent), progress_bar=False, log_output=False,
@@ -64,7 +66,7 @@ def main(argv=None):
     finally:
         if tmp.exists():
             tmp.unlink()
-    print(f"[done] {src} in {time.perf_counter() - t0:.1f} s", flush=True)
+    print(f"[done] {dst} in {time.perf_counter() - t0:.1f} s", flush=True)
     return 0
 
 

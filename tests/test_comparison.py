@@ -126,7 +126,7 @@ def test_committed_table_has_every_id_and_follows_the_rule():
 
 def test_committed_deterministic_rows_equal_closed_forms():
     rows = {r["id"]: r for r in _read_table()}
-    h = cmp.hypothesis("H3 span = range + time scale")
+    h = cmp.hypothesis("H3 span as range + time scale")
     c = cmp.evaluate_hypothesis(h)["time_scale"]
     explained = discrepancies.explained_values(h, c)
     for i, case in cmp.CASES.items():

@@ -47,7 +47,7 @@ def test_papermill_smoke_run(tmp_path):
               "-p", "figure_path", str(tmp_path / "fig05"),
               "-p", "results_path", str(tmp_path / "fig05.csv")], tmp_path)
     assert r.returncode == 0, r.stderr
-    assert "[done] notebooks/fig05.ipynb" in r.stdout
+    assert "[done] " in r.stdout and "fig05.ipynb in" in r.stdout
     nb = json.loads(out.read_text())
     assert "papermill" not in nb["metadata"]
     assert all("execution" not in c["metadata"] for c in nb["cells"])

@@ -155,11 +155,11 @@ BIAS_IDS = ("fig05.mems.bias", "fig06.fog.bias", "fig07.laser.bias")
 
 HYPOTHESES = (
     Hypothesis("H0 face value", "Table 1 at face value, span = 2 x range, 10 s"),
-    Hypothesis("H1 span = range", "span read as the one-sided range R, 10 s",
+    Hypothesis("H1 span as range", "span read as the one-sided range R, 10 s",
                Conventions(span="range")),
     Hypothesis("H2 time scale", "span = 2 x range, one free factor c on every deterministic "
                "error, fitted on the three bias numbers", fit_time_scale=True, train=BIAS_IDS),
-    Hypothesis("H3 span = range + time scale", "span = range and one free factor c, fitted on "
+    Hypothesis("H3 span as range + time scale", "span = range and one free factor c, fitted on "
                "the three bias numbers", Conventions(span="range"), fit_time_scale=True,
                train=BIAS_IDS),
     Hypothesis("H4 roll axis only + H3", "as H3, with the errors on the roll gyro only",

@@ -57,11 +57,11 @@ noise; it takes the bias as a constant maximum, with no bias instability or rate
 PARAMS = """\
 gyros = ["MEMS", "FOG", "laser"]
 duration_s = 3600.0       # record at rest [s]: 1 h
-fs_hz = 100.0             # sample rate [Hz]: 360,000 samples; tau = 1 s is m = 100
+fs_hz = 100.0             # sample rate [Hz]: 360,000 samples; tau of 1 s is m of 100
 seed = 500                # noise seed; gyro i uses seed + i
 axis = 0                  # axis analysed (0 roll, 1 pitch, 2 yaw)
 sources_on = ["bias", "noise"]    # error sources of Eq. 1 switched on
-span = "full"             # "full": span = 2 x range; "range": span = range
+span = "full"             # "full": span is 2 x range; "range": span is the range
 bias_fraction = 1.0       # realised bias / datasheet maximum, in [-1, 1]
 noise = "sqrt_fs"         # noise discretisation, see gyro_attitude.sensors.NOISE_CONVENTIONS
 saturate = True           # clip the output at +-range

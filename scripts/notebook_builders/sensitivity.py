@@ -52,7 +52,7 @@ fs_hz_variants = [100.0, 200.0, 500.0, 1000.0, 2000.0]   # sample rate [Hz] (def
 minor_steps_variants = [1, 2, 4, 8]      # minor steps per attitude update (default 4)
 taylor_order_variants = [2, 4, None]     # Taylor order of the update; None: exact (default)
 noise_variants = None                    # None: every key of sensors.NOISE_CONVENTIONS
-span_variants = ["full", "range"]        # "full": span = 2 x range (default); "range": span = range
+span_variants = ["full", "range"]        # "full": span is 2 x range (default); "range": span is the range
 disturbed_axes_variants = [[0, 1, 2], [0]]   # axes whose gyros carry the errors (default all)
 bandlimit_variants = [False, True]       # first-order low-pass at the gyro bandwidth (default off)
 coning_variants = [True, False]          # coning term of Eq. 16 (default on)
