@@ -1,5 +1,6 @@
-"""Write the figure notebooks notebooks/fig03.ipynb, fig05.ipynb ... fig17.ipynb and
-notebooks/discrepancies.ipynb.
+"""Write every notebook: the figure notebooks notebooks/fig03.ipynb, fig05.ipynb ...
+fig17.ipynb and notebooks/discrepancies.ipynb from this file, and the studies beyond the paper
+from scripts/notebook_builders/ (allan, error_budget, noise_statistics, three_axes, sensitivity).
 
     python scripts/make_notebooks.py          # (re)write them
     python scripts/make_notebooks.py --check  # exit 1 if a committed notebook differs
@@ -394,6 +395,14 @@ def all_notebooks():
     out.update({f: breakdown(f) for f in BREAKDOWN})
     out.update({f: surface(f) for f in SURFACE})
     out["discrepancies"] = discrepancies()
+    # the studies beyond the paper, one builder module each
+    sys.path.insert(0, str(ROOT / "scripts"))
+    from notebook_builders.allan import allan
+    from notebook_builders.error_budget import error_budget
+    from notebook_builders.noise_statistics_three_axes import noise_statistics, three_axes
+    from notebook_builders.sensitivity import sensitivity
+    for build in (allan, error_budget, noise_statistics, three_axes, sensitivity):
+        out[build.__name__] = build()
     return dict(sorted(out.items()))
 
 

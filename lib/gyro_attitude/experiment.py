@@ -249,9 +249,18 @@ def simulate(gyro: "str | GyroSpec | Mapping", rate_dps: np.ndarray,
     dt = 1.0 / fs_hz
     rate_rps = rate * DEG
     measured = measure(spec, rate_rps, accel_ms2, fs_hz, sources, conventions, seed)
-    q_clean = attitude.integrate(rate_rps * dt, minor_steps, order, coning)
     q_dist = attitude.integrate(measured * dt, minor_steps, order, coning)
-    clean = attitude.quat_to_euler(q_clean) * RAD
+    lead = rate.shape[:-2]
+    flat = rate.reshape((-1,) + rate.shape[-2:])
+    if flat.shape[0] > 1 and np.array_equal(flat, np.broadcast_to(flat[:1], flat.shape)):
+        # every run has the same true profile (noise ensembles): integrate it once
+        q_one = attitude.integrate(flat[0] * DEG * dt, minor_steps, order, coning)
+        q_clean = np.broadcast_to(q_one, lead + q_one.shape)
+        clean = np.broadcast_to(attitude.quat_to_euler(q_one) * RAD, lead + q_one.shape[:-1]
+                                + (3,))
+    else:
+        q_clean = attitude.integrate(rate_rps * dt, minor_steps, order, coning)
+        clean = attitude.quat_to_euler(q_clean) * RAD
     dist = attitude.quat_to_euler(q_dist) * RAD
     t = np.arange(q_clean.shape[-2]) * minor_steps * dt
     settings = dict(gyro=spec.name, sources=sources, conventions=conventions, fs_hz=fs_hz,

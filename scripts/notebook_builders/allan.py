@@ -100,24 +100,29 @@ rows = allan.check_rows(checks)
 report.write_rows(results_path, rows)
 display(Markdown(allan.check_markdown(checks)))"""
 
-cells = [
-    new_markdown_cell(HEADER),
-    new_code_cell(IMPORTS),
-    parameters_cell(PARAMS),
-    new_code_cell(SETUP),
-    new_markdown_cell(
-        "Solid: ADEV of the output with the bias in it, shaded +-1 sigma (Greenhall edf); "
-        "open circles: the same output with its mean removed (every other tau); dashed: Table "
-        "1's N / sqrt(tau); stars: Table 1's N at tau = 1 s; dotted: 0.664 B, where a "
-        "bias-instability floor equal to the datasheet bias would sit (a reference: Eq. 1 has "
-        "none); yellow: the -1/2 fit window."),
-    new_code_cell(PLOT),
-    new_markdown_cell("## What we see\nRead-back density next to Table 1's, and the constant "
-                      "bias, computed from the records above:"),
-    new_code_cell(RESULTS),
-]
+def allan():
+    cells = [
+        new_markdown_cell(HEADER),
+        new_code_cell(IMPORTS),
+        parameters_cell(PARAMS),
+        new_code_cell(SETUP),
+        new_markdown_cell(
+            "Solid: ADEV of the output with the bias in it, shaded +-1 sigma (Greenhall edf); "
+            "open circles: the same output with its mean removed (every other tau); dashed: Table "
+            "1's N / sqrt(tau); stars: Table 1's N at tau = 1 s; dotted: 0.664 B, where a "
+            "bias-instability floor equal to the datasheet bias would sit (a reference: Eq. 1 has "
+            "none); yellow: the -1/2 fit window."),
+        new_code_cell(PLOT),
+        new_markdown_cell("## What we see\nRead-back density next to Table 1's, and the constant "
+                          "bias, computed from the records above:"),
+        new_code_cell(RESULTS),
+    ]
 
-nb = nb_from(cells)
-nbformat.validate(nb)
-with open("notebooks/allan.ipynb", "w") as f:
-    f.write(nbformat.writes(nb) + "\n")
+    return nb_from(cells)
+
+
+if __name__ == "__main__":
+    nb = allan()
+    nbformat.validate(nb)
+    with open("notebooks/allan.ipynb", "w") as f:
+        f.write(nbformat.writes(nb) + "\n")

@@ -115,7 +115,7 @@ runs per axis are used here because composed one after another, a body pitch rot
 100 deg roll no longer maps onto the Euler pitch channel alone. Equations:
 `gyro_attitude.three_axes`.
 
-{CONVENTIONS_MD}
+{CONVENTIONS_MD.replace("sample rate `fs_hz` = 1 kHz (twice the laser's 500 Hz bandwidth)", "sample rate `fs_hz` = 250 Hz here (these are constant-rate runs, which the integrator follows exactly at any rate, and the noise law N sqrt(t) does not depend on it; the figure notebooks use 1 kHz)")}
 Here the excited channel is roll, pitch or yaw as stated.
 
 **What the paper says.** "In order to ease the error calculus and prevent the interference between
@@ -130,14 +130,18 @@ given)."""
               '# see three_axes.SOURCES\n'
               'accel_ms2 = 10.0         # resultant acceleration [m/s^2]\n'
               'duration_s = 10.0\n'
-              'n_realisations = 200     # noise realisations per axis and rate (noisy source '
+              'n_realisations = 100     # noise realisations per axis and rate (noisy source '
               'sets)\n'
               'chunk_size = 20          # realisations simulated together (bounds memory)\n'
               'history_times_s = [2.0, 4.0, 6.0, 8.0, 10.0]   # when the noise-free ratio is '
               'also read [s]\n'
               'gimbal_rates_dps = [9.0, 10.0]   # pitch rates reaching / crossing 90 deg '
               '[deg/s]\n'
-              + COMMON_PARAMS.format(seed=55, fig="three_axes")
+              + COMMON_PARAMS.format(seed=55, fig="three_axes").replace(
+                  "fs_hz = 1000.0            # gyro sample rate, also the minor-step rate [Hz]",
+                  "fs_hz = 250.0             # gyro sample rate, also the minor-step rate [Hz]; "
+                  "constant\n                          # rates integrate exactly at any rate and "
+                  "N sqrt(t) does not depend on it")
               + 'history_figure_path = "../figures/three_axes_history"\n'
               'gimbal_figure_path = "../figures/three_axes_gimbal"\n')
     cells = [
