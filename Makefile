@@ -43,7 +43,8 @@ test: $(STAMP)  ## run the test suite (creates the environment first if needed)
 bench: $(STAMP)  ## throughput and peak memory of the attitude integrator vs a scipy baseline
 	$(PY) scripts/bench.py
 
-figures: $(call EXECUTED,$(FIG_NOTEBOOKS) $(EXTRA_NOTEBOOKS) $(LATE_NOTEBOOKS)) $(BUDGETS)  ## run every notebook: figures/, results/
+# the slower studies first, so that -j2 packs the queue well
+figures: $(call EXECUTED,$(EXTRA_NOTEBOOKS)) $(BUDGETS) $(call EXECUTED,$(FIG_NOTEBOOKS) $(LATE_NOTEBOOKS))  ## run every notebook: figures/, results/
 
 # One target per notebook: reruns when it, the library or the environment changed.
 results/notebooks/%.ipynb: notebooks/%.ipynb $(LIB) scripts/run_notebook.py $(STAMP)

@@ -68,8 +68,8 @@ import allantools
 import numpy as np
 
 from .experiment import n_samples
-from .sensors import (Conventions, ErrorSources, GyroSpec, _check_positive, bias_rps, measure,
-                      noise_sigma_rps, resolve_gyro, scale_factor_error)
+from .sensors import (Conventions, ErrorSources, GyroSpec, _check_open_unit, _check_positive,
+                      bias_rps, measure, noise_sigma_rps, resolve_gyro, scale_factor_error)
 from .units import DEG, RAD
 
 __all__ = [
@@ -220,13 +220,7 @@ def _as_rate(rate_dps) -> np.ndarray:
 
 
 def _check_ci(ci) -> float:
-    try:
-        ok = np.isfinite(ci) and 0.0 < ci < 1.0
-    except TypeError:
-        ok = False
-    if not ok:
-        raise ValueError(f"ci: must be a confidence level in (0, 1), got {ci!r}")
-    return float(ci)
+    return _check_open_unit("ci", ci)
 
 
 def _averaging_factors(taus_s, fs_hz: float, n: int) -> np.ndarray:

@@ -156,15 +156,18 @@ def plot_breakdown(runs: Mapping, title: str,
         run = runs[key]
         roll = np.asarray(run.roll_error_deg)
         roll = roll.reshape(-1, roll.shape[-1])[0]
+        t = run.t_s
         if bands and key in bands:
             mean, sig = bands[key]
-            ax.fill_between(run.t_s, mean - n_sigma * sig, mean + n_sigma * sig,
+            # the band is smooth: 200 vertices draw it as well as 2,500 and cost a tenth
+            k = max(1, len(t) // 200)
+            ax.fill_between(t[::k], (mean - n_sigma * sig)[::k], (mean + n_sigma * sig)[::k],
                             color=OKABE_ITO["sky"], alpha=0.25, lw=0,
                             label=f"$\\pm{n_sigma:g}\\sigma$ (closed form)")
         ax.plot(run.t_s, roll, color=SOURCE_COLOURS.get(key, "black"), lw=1.0,
                 label="reproduced")
-        for i, (t, v, lab) in enumerate((published or {}).get(key, [])):
-            mark_published(ax, t, v, lab)
+        for tp, v, lab in (published or {}).get(key, []):
+            mark_published(ax, tp, v, lab)
         ax.set_title(SOURCE_LABELS.get(key, key), loc="left")
         ax.set_xlabel("time [s]")
         ax.set_ylabel("roll error [deg]")

@@ -358,6 +358,17 @@ def noise_sigma_rps(spec: GyroSpec, fs_hz: float,
     }[conventions.noise]
 
 
+def _check_open_unit(name: str, value) -> float:
+    """value as a float in the open interval (0, 1), else ValueError naming ``name``."""
+    try:
+        ok = bool(np.isfinite(value) and 0.0 < value < 1.0)
+    except TypeError:
+        ok = False
+    if not ok:
+        raise ValueError(f"{name}: must be in (0, 1), got {value!r}")
+    return float(value)
+
+
 def _check_positive(name: str, value) -> None:
     try:
         ok = np.isfinite(value) and value > 0

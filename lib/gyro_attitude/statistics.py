@@ -67,7 +67,7 @@ from scipy import stats
 
 from . import closed_form, experiment
 from .experiment import DEFAULT_FS_HZ, DEFAULT_MINOR_STEPS, ErrorRun
-from .sensors import Conventions, ErrorSources, GyroSpec, resolve_gyro
+from .sensors import Conventions, ErrorSources, GyroSpec, _check_open_unit, resolve_gyro
 
 __all__ = ["DEFAULT_CHUNK", "DEFAULT_TIMES_S", "DEFAULT_LEVEL", "chunk_seeds",
            "simulate_ensemble", "noise_ensemble", "Envelope", "envelope", "std_ratio_interval",
@@ -91,13 +91,7 @@ def _check_count(name: str, value, minimum: int = 1) -> int:
 
 
 def _check_level(level) -> float:
-    try:
-        ok = np.isfinite(level) and 0.0 < level < 1.0
-    except TypeError:
-        ok = False
-    if not ok:
-        raise ValueError(f"level: must be in (0, 1), got {level!r}")
-    return float(level)
+    return _check_open_unit("level", level)
 
 
 def chunk_seeds(seed: int, n_realisations: int,

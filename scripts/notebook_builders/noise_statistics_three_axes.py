@@ -26,6 +26,23 @@ specs = [get_gyro(g) for g in gyros]
 opts"""
 
 
+# Both studies run at 200 Hz: constant-rate runs, which the integrator follows exactly at any
+# rate, and under "sqrt_fs" the noise law N sqrt(t) does not depend on the rate either; a
+# quarter of the figure notebooks' samples keeps the 1,000-run ensembles to seconds.
+CONVENTIONS_200_HZ = CONVENTIONS_MD.replace(
+    "sample rate `fs_hz` = 1 kHz (twice the laser's 500 Hz bandwidth)",
+    "sample rate `fs_hz` = 200 Hz here (these are constant-rate runs, which the integrator "
+    "follows exactly at any rate, and the noise law N sqrt(t) does not depend on it; the figure "
+    "notebooks use 1 kHz)")
+
+
+def at_200_hz(params: str) -> str:
+    old = "fs_hz = 1000.0            # gyro sample rate, also the minor-step rate [Hz]"
+    assert old in params
+    return params.replace(old, "fs_hz = 200.0             # gyro sample rate, also the "
+                               "minor-step rate [Hz]")
+
+
 def noise_statistics():
     header = f"""# Noise statistics: 1,000 realisations of the noise-only roll error
 
@@ -43,7 +60,7 @@ every run. The empirical std (ddof = 1) is compared with the closed form at 1, 5
 the chi-distribution 95 % interval for n realisations; the fraction of realisations beyond
 3 sigma at 10 s against the normal law's 0.27 %. Equations: `gyro_attitude.statistics`.
 
-{CONVENTIONS_MD}
+{CONVENTIONS_200_HZ}
 
 **What the paper says.** "As the noise triggered errors we notice that they are comparable in the
 cases of Gyro MEMS and FOG and they are 3 orders of magnitude smaller for the Gyro laser." (about
@@ -57,7 +74,7 @@ the noise-only panels of Figs. 5-7; no number is quoted)."""
               'level = 0.95             # level of the chi / binomial intervals\n'
               'n_sigma_exceed = 3.0     # exceedance threshold, in closed-form sigmas\n'
               'n_show = 5               # realisations drawn thin\n'
-              + COMMON_PARAMS.format(seed=2024, fig="noise_statistics"))
+              + at_200_hz(COMMON_PARAMS.format(seed=2024, fig="noise_statistics")))
     cells = [
         new_markdown_cell(header),
         new_code_cell("from IPython.display import Image, Markdown, display\n\n"
@@ -115,7 +132,7 @@ runs per axis are used here because composed one after another, a body pitch rot
 100 deg roll no longer maps onto the Euler pitch channel alone. Equations:
 `gyro_attitude.three_axes`.
 
-{CONVENTIONS_MD.replace("sample rate `fs_hz` = 1 kHz (twice the laser's 500 Hz bandwidth)", "sample rate `fs_hz` = 250 Hz here (these are constant-rate runs, which the integrator follows exactly at any rate, and the noise law N sqrt(t) does not depend on it; the figure notebooks use 1 kHz)")}
+{CONVENTIONS_200_HZ}
 Here the excited channel is roll, pitch or yaw as stated.
 
 **What the paper says.** "In order to ease the error calculus and prevent the interference between
@@ -137,11 +154,7 @@ given)."""
               'also read [s]\n'
               'gimbal_rates_dps = [9.0, 10.0]   # pitch rates reaching / crossing 90 deg '
               '[deg/s]\n'
-              + COMMON_PARAMS.format(seed=55, fig="three_axes").replace(
-                  "fs_hz = 1000.0            # gyro sample rate, also the minor-step rate [Hz]",
-                  "fs_hz = 250.0             # gyro sample rate, also the minor-step rate [Hz]; "
-                  "constant\n                          # rates integrate exactly at any rate and "
-                  "N sqrt(t) does not depend on it")
+              + at_200_hz(COMMON_PARAMS.format(seed=55, fig="three_axes"))
               + 'history_figure_path = "../figures/three_axes_history"\n'
               'gimbal_figure_path = "../figures/three_axes_gimbal"\n')
     cells = [
@@ -208,22 +221,7 @@ given)."""
     return nb_from(cells)
 
 
-def main(argv):
-    check = "--check" in argv
-    bad = []
-    for name, nb in (("noise_statistics", noise_statistics()), ("three_axes", three_axes())):
-        path = ROOT / "notebooks" / f"{name}.ipynb"
-        text = nbformat.writes(nb) + "\n"
-        if check:
-            if not path.exists() or path.read_text() != text:
-                bad.append(str(path))
-        else:
-            path.write_text(text)
-    if bad:
-        print("out of date:", *bad, sep="\n  ")
-        return 1
-    return 0
-
-
 if __name__ == "__main__":
-    sys.exit(main(sys.argv[1:]))
+    # scripts/make_notebooks.py writes and checks these with every other notebook
+    for name, nb in (("noise_statistics", noise_statistics()), ("three_axes", three_axes())):
+        (ROOT / "notebooks" / f"{name}.ipynb").write_text(nbformat.writes(nb) + "\n")
