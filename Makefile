@@ -56,13 +56,15 @@ results/notebooks/budget-%.ipynb: $(BUDGET_NOTEBOOK) $(LIB) scripts/run_notebook
 	@$(PY) scripts/run_notebook.py $< $@ --kernel $(KERNEL) -p gyro $* \
 	  -p figure_path ../figures/budget-$* -p results_path ../results/budget-$*.csv
 
-# make budget GYRO=path/to/gyro.json: figures/budget-<name>.png, results/budget-<name>.csv
+# make budget GYRO=path/to/gyro.json: figures/budget-<name>.png/.svg, results/budget-<name>.csv
+# and results/notebooks/budget-<name>.ipynb, <name> being the file's name without .json
+GYRO_NAME = $(basename $(notdir $(GYRO)))
 budget: $(STAMP)  ## error budget of your own gyro: make budget GYRO=path/to/gyro.json
 	@test -n "$(GYRO)" || { echo "usage: make budget GYRO=path/to/gyro.json" >&2; exit 2; }
 	@test -f "$(GYRO)" || { echo "budget: no such file: $(GYRO)" >&2; exit 2; }
-	@$(PY) scripts/run_notebook.py $(BUDGET_NOTEBOOK) \
-	  results/notebooks/budget-$(basename $(notdir $(GYRO))).ipynb --kernel $(KERNEL) \
-	  -p gyro $(abspath $(GYRO))
+	@$(PY) scripts/run_notebook.py $(BUDGET_NOTEBOOK) results/notebooks/budget-$(GYRO_NAME).ipynb \
+	  --kernel $(KERNEL) -p gyro $(abspath $(GYRO)) \
+	  -p figure_path ../figures/budget-$(GYRO_NAME) -p results_path ../results/budget-$(GYRO_NAME).csv
 
 clean:  ## remove what make generates (figures, results, executed notebooks); keeps .venv
 	rm -rf results/notebooks figures/*.png figures/*.svg results/*.csv results/*.md

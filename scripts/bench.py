@@ -86,8 +86,10 @@ def main():
     best, first, qb = best_time(lambda: baseline(inc), 1)
     peak = peak_bytes(lambda: baseline(inc))
     print(f"{'scipy Rotation, sample by sample':<34}{best:>9.3f}{first:>9.3f}"
-          f"{n_gyro / best / 1e6:>10.1f}{n_gyro / 3 / best / 1e6:>10.1f}{peak / 2**20:>10.1f}"
-          f"{peak / inc.nbytes:>9.2f}")
+          f"{n_gyro / best / 1e6:>10.1f}{n_gyro / 3 / best / 1e6:>10.1f}{peak / 2**20:>10.3f}"
+          f"{peak / inc.nbytes:>9.4f}")
+    print("  (the baseline keeps only the current attitude of each run; the Savage rows store the "
+          "whole history, shape (runs, updates + 1, 4))")
     # same answer: Savage without coning and one minor step composes exactly these rotations
     q = results[(1, False)][2][:, -1, :]
     diff = Rotation.from_quat(q).inv() * Rotation.from_quat(qb)
