@@ -295,10 +295,16 @@ def claim_verdicts(values: Mapping[str, float]) -> dict[str, tuple[str, str]]:
         f"{sc[1]:.2f} orders (claim: ~1)")
     if "three_axes.max_ratio" in v:
         mr = v["three_axes.max_ratio"]
+        rot = [v[k] for k in v if k.startswith("three_axes.") and
+               k.endswith(".no_noise.10dps.rotation_ratio")]
+        extra = (f"; as a rotation angle the noise-free error is the same on every axis "
+                 f"(ratio {max(rot):.6g}), the Euler-channel spread is coupling of the "
+                 "representation and depends on the time read (notebooks/three_axes)"
+                 if rot else "")
         out["claim.three_axes"] = (
             "holds" if mr <= 1.5 else "partly" if mr <= 3 else "does not hold",
-            f"largest/smallest final error over roll, pitch, yaw: {mr:.3g} across the three "
-            "gyros (holds <= 1.5, partly <= 3)")
+            f"largest/smallest final error over roll, pitch, yaw at 10 s: {mr:.3g} across the "
+            f"three gyros (holds <= 1.5, partly <= 3){extra}")
     else:
         out["claim.three_axes"] = ("not evaluated", "results/three_axes.csv is missing")
     return out
