@@ -4,7 +4,8 @@ Quaternions are stored scalar-last, [q1, q2, q3, q0], the order of the paper's E
 scipy.spatial.transform.Rotation.from_quat. Q maps body (mobile frame m) to reference (frame I):
 Q_n = Q_{n-1} (x) q(phi_n) (Eq. 7), with the body rotation vector phi_n on the right, which is
 what Eq. 4's matrix computes (dQ/dt = 1/2 Q (x) omega; Eq. 2 as extracted writes the product the
-other way round, see reading-notes.md).
+other way round, see reading-notes.md). The body rate is omega = omega_x i + omega_y j + omega_z k
+(Eq. 3 as extracted prints omega_x for the j component).
 
 API
 ---
@@ -68,7 +69,7 @@ def rotation_vectors(increments: np.ndarray, minor_steps: int = 1,
 
     Notes
     -----
-    Eq. 16 as extracted multiplies by alpha(t_l); Savage (1998, Eq. 33) multiplies by the
+    Eq. 16 as extracted multiplies by alpha(t_l); Savage (1998) multiplies by the
     increment: Delta beta_l = 1/2 (alpha_{l-1} + Delta alpha_{l-1} / 6) x Delta alpha_l, with
     alpha and beta restarting from zero at every update (Eqs. 14, 18, fixed as in
     reading-notes.md). Delta alpha_{l-1} at the first minor step is the last minor increment of
@@ -106,7 +107,8 @@ def _rotation_vectors(inc: np.ndarray, minor_steps: int, coning: bool,
     alpha[..., 0] += 0.5 * (ay * dz - az * dy).sum(axis=-1)
     alpha[..., 1] += 0.5 * (az * dx - ax * dz).sum(axis=-1)
     alpha[..., 2] += 0.5 * (ax * dy - ay * dx).sum(axis=-1)
-    return alpha                                                   # Eq. 11: alpha + beta
+    # Eq. 11: phi = alpha + beta (its third line, extracted as phi_x, is phi_z = alpha_z + beta_z)
+    return alpha
 
 
 def quaternion_increments(phi: np.ndarray, order: int | None = None) -> np.ndarray:
@@ -336,6 +338,14 @@ def dcm_to_euler(r: np.ndarray) -> np.ndarray:
     -------
     ndarray, shape (..., 3)
         [roll in (-pi, pi], pitch in [-pi/2, pi/2], yaw in (-pi, pi]].
+
+    Notes
+    -----
+    roll = atan2(r23, r33) and pitch = asin(-r13) as in Eq. 29. Yaw is Eq. 29's
+    atan2(r12, r11) written through roll, atan2(sin(roll) r31 - cos(roll) r21,
+    cos(roll) r22 - sin(roll) r32): the same angle for an orthonormal R, but at +-90 deg pitch,
+    where r12, r11, r23 and r33 are rounding noise, it keeps roll and yaw consistent, so the
+    angles still rebuild R (tests/test_attitude.py, gimbal lock).
     """
     r = np.asarray(r, dtype=float)
     roll = np.arctan2(r[..., 1, 2], r[..., 2, 2])

@@ -2,6 +2,7 @@
 
     omega = (omega_i + S * a_r + B + nu) * (1 + dK/K)                      (paper Eq. 1)
 
+(The extracted Eq. 1 prints omega_s and a_s; the text's omega_i and a_r are meant.)
 omega_i is the true (input) rate, a_r the magnitude of the resultant acceleration, S the
 acceleration sensitivity, B the bias, nu the noise and dK/K the scale-factor calibration error.
 The same model is applied, independently, on each of the three axes.
