@@ -214,7 +214,9 @@ Published numbers are marked with an orange star at t = 10 s."""
                       f'png, svg = plotting.savefig(fig, figure_path)\n'
                       f'display(Image(filename=png))'),
         new_markdown_cell("## What we see\nReproduced final values (t = 10 s) next to the "
-                          "paper's, computed from the runs above:"),
+                          "paper's, computed from the runs above. Why they differ is worked "
+                          "out in [discrepancies.ipynb](discrepancies.ipynb) and the table "
+                          "results/comparison.md."),
         new_code_cell(f'rows = report.breakdown_rows("{fig}", spec.name, runs)\n'
                       f'rows += report.noise_std_rows("{fig}", spec, runs, fs_hz, '
                       f'opts["conventions"])\n'
@@ -241,6 +243,7 @@ def surface(fig):
                 'closed = report.sweep_closed_form(spec, x, accel_ms2, duration_s, sources, '
                 'opts["conventions"], sweep="rate")')
         xlabel = "input rate $\\\\omega_i$ [deg/s]"
+        x_unit = "deg/s"
     else:
         sweep_params = ('accels_ms2_min, accels_ms2_max, accels_ms2_step = 0.0, 50.0, 1.0  '
                         '# swept acceleration [m/s^2]\n'
@@ -253,6 +256,7 @@ def surface(fig):
                 'closed = report.sweep_closed_form(spec, x, rate_dps, duration_s, sources, '
                 'opts["conventions"], sweep="accel")')
         xlabel = "acceleration $a_r$ [m/s$^2$]"
+        x_unit = "m/s^2"
     src_text = {"all": "all error sources on",
                 "scale_factor": "the scale-factor calibration error alone",
                 "accel": "the acceleration sensitivity alone"}[src]
@@ -285,13 +289,16 @@ own noise realisation where noise is on.
                       f'png, svg = plotting.savefig(fig, figure_path)\n'
                       f'display(Image(filename=png))'),
         new_markdown_cell("## What we see\nReproduced final values (t = 10 s) next to the "
-                          "paper's, computed from the runs above:"),
+                          "paper's, computed from the runs above. Why they differ is worked "
+                          "out in [discrepancies.ipynb](discrepancies.ipynb) and the table "
+                          "results/comparison.md."),
         new_code_cell(f'rows = report.sweep_rows("{fig}", spec.name, "{what}", x, '
                       f'run.final_roll_error_deg,\n'
                       f'                         {{p: report.SWEEP_POINTS[p] for p in '
                       f'{points!r}}})\n'
                       f'rows += report.sweep_summary_rows("{fig}", spec.name, x, '
-                      f'run.final_roll_error_deg, closed)\n'
+                      f'run.final_roll_error_deg, closed,\n'
+                      f'                                  x_unit="{x_unit}")\n'
                       f'report.write_rows(results_path, rows)\n'
                       f'display(Markdown(report.comparison_markdown(rows)))'),
     ]

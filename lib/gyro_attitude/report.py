@@ -207,14 +207,18 @@ def sweep_closed_form(gyro, x, other: float, duration_s: float, sources, convent
     return np.array(out)
 
 
-def sweep_summary_rows(figure: str, gyro: str, x, final_deg, closed_deg) -> list[dict]:
-    """Where the final error is largest, and how far the runs are from the closed form."""
+def sweep_summary_rows(figure: str, gyro: str, x, final_deg, closed_deg,
+                       x_unit: str = "deg/s") -> list[dict]:
+    """Where the final error is largest, and how far the runs are from the closed form.
+
+    x_unit is the unit of the swept values (deg/s for a rate sweep, m/s^2 for acceleration).
+    """
     final = np.asarray(final_deg, dtype=float)
     i = int(np.argmax(np.abs(final)))
     p = _prefix(figure, gyro)
     return [dict(quantity=f"{p}.max_abs_final", value=float(abs(final[i])), unit="deg"),
             dict(quantity=f"{p}.argmax_abs_final", value=float(np.asarray(x)[i]),
-                 unit="swept unit"),
+                 unit=x_unit),
             dict(quantity=f"{p}.max_abs_minus_closed_form",
                  value=float(np.max(np.abs(final - closed_deg))), unit="deg")]
 
