@@ -46,14 +46,25 @@ figure_path = "../figures/{fig}"      # writes .png and .svg
 results_path = "../results/{fig}.csv"
 """
 
-OPTIONS = """\
+# the notebook's flat parameters -> validated simulate() options (shared by every notebook
+# whose parameters cell is built from COMMON_PARAMS)
+RUN_OPTIONS = """\
 opts = experiment.run_options(span=span, bias_fraction=bias_fraction,
                               scale_factor_fraction=scale_factor_fraction, noise=noise,
                               saturate=saturate, bandlimit=bandlimit,
                               disturbed_axes=disturbed_axes, minor_steps=minor_steps,
                               taylor_order=taylor_order, coning=coning, seed=seed)
-spec = get_gyro(gyro)
+"""
+
+OPTIONS = RUN_OPTIONS + """spec = get_gyro(gyro)
 spec"""
+
+WHAT_WE_SEE = ("## What we see\nReproduced final values (t = 10 s) next to the paper's, computed "
+               "from the runs above. Why they differ is worked out in "
+               "[discrepancies.ipynb](discrepancies.ipynb) and the table results/comparison.md.")
+
+SAVE_AND_SHOW = ('png, svg = plotting.savefig(fig, figure_path)\n'
+                 'display(Image(filename=png))')
 
 IMPORTS = """\
 from IPython.display import Image, Markdown, display
@@ -210,13 +221,8 @@ Published numbers are marked with an orange star at t = 10 s."""
         new_code_cell(f'fig = plotting.plot_breakdown(\n'
                       f'    runs, f"Paper Fig. {num}: {GYRO_TEXT[gyro]}, '
                       f'$\\\\omega_i$ = {{rate_dps:g}} deg/s, a_r = {{accel_ms2:g}} m/s$^2$",\n'
-                      f'    bands=bands, published=marks)\n'
-                      f'png, svg = plotting.savefig(fig, figure_path)\n'
-                      f'display(Image(filename=png))'),
-        new_markdown_cell("## What we see\nReproduced final values (t = 10 s) next to the "
-                          "paper's, computed from the runs above. Why they differ is worked "
-                          "out in [discrepancies.ipynb](discrepancies.ipynb) and the table "
-                          "results/comparison.md."),
+                      f'    bands=bands, published=marks)\n' + SAVE_AND_SHOW),
+        new_markdown_cell(WHAT_WE_SEE),
         new_code_cell(f'rows = report.breakdown_rows("{fig}", spec.name, runs)\n'
                       f'rows += report.noise_std_rows("{fig}", spec, runs, fs_hz, '
                       f'opts["conventions"])\n'
@@ -285,13 +291,8 @@ own noise realisation where noise is on.
         new_code_cell(f'fig = plotting.plot_surface(\n'
                       f'    run.t_s, x, run.roll_error_deg, "{xlabel}",\n'
                       f'    f"Paper Fig. {num}: {GYRO_TEXT[gyro]}, {src_text}",\n'
-                      f'    published=marks, closed_form=closed)\n'
-                      f'png, svg = plotting.savefig(fig, figure_path)\n'
-                      f'display(Image(filename=png))'),
-        new_markdown_cell("## What we see\nReproduced final values (t = 10 s) next to the "
-                          "paper's, computed from the runs above. Why they differ is worked "
-                          "out in [discrepancies.ipynb](discrepancies.ipynb) and the table "
-                          "results/comparison.md."),
+                      f'    published=marks, closed_form=closed)\n' + SAVE_AND_SHOW),
+        new_markdown_cell(WHAT_WE_SEE),
         new_code_cell(f'rows = report.sweep_rows("{fig}", spec.name, "{what}", x, '
                       f'run.final_roll_error_deg,\n'
                       f'                         {{p: report.SWEEP_POINTS[p] for p in '

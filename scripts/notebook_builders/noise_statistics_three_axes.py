@@ -11,18 +11,12 @@ from pathlib import Path
 
 sys.path.insert(0, "scripts")
 import nbformat  # noqa: E402
-from make_notebooks import (COMMON_PARAMS, CONVENTIONS_MD, nb_from, new_code_cell,  # noqa: E402
-                            new_markdown_cell, parameters_cell)
+from make_notebooks import (COMMON_PARAMS, CONVENTIONS_MD, RUN_OPTIONS,  # noqa: E402
+                            nb_from, new_code_cell, new_markdown_cell, parameters_cell)
 
 ROOT = Path.cwd()
 
-OPTIONS_NO_SPEC = """\
-opts = experiment.run_options(span=span, bias_fraction=bias_fraction,
-                              scale_factor_fraction=scale_factor_fraction, noise=noise,
-                              saturate=saturate, bandlimit=bandlimit,
-                              disturbed_axes=disturbed_axes, minor_steps=minor_steps,
-                              taylor_order=taylor_order, coning=coning, seed=seed)
-specs = [get_gyro(g) for g in gyros]
+OPTIONS_NO_SPEC = RUN_OPTIONS + """specs = [get_gyro(g) for g in gyros]
 opts"""
 
 
