@@ -7,7 +7,7 @@ from scipy import stats
 
 from gyro_attitude import closed_form, experiment
 from gyro_attitude.experiment import (constant_profile, n_samples, piecewise_linear_profile,
-                                      sample_times, simulate, step_profile,
+                                      SimOptions, sample_times, simulate, step_profile,
                                       successive_axes_profile)
 from gyro_attitude.sensors import Conventions, ErrorSources
 
@@ -104,7 +104,8 @@ def test_profile_bad_input(call):
 
 def test_simulate_result_layout():
     prof = np.zeros((2, 3, 400, 3))
-    run = simulate("FOG", prof, 10.0, 1000.0, minor_steps=4, keep_measured=True)
+    run = simulate("FOG", prof, 10.0, options=SimOptions(fs_hz=1000.0, minor_steps=4),
+                   keep_measured=True)
     assert run.t_s.shape == (101,)
     assert_allclose(run.t_s, np.arange(101) * 0.004, rtol=1e-15)
     for a in (run.clean_deg, run.disturbed_deg, run.error_deg):
@@ -114,7 +115,7 @@ def test_simulate_result_layout():
     assert_array_equal(run.final_roll_error_deg, run.error_deg[..., -1, 0])
     # small errors, no wrap to do: clean - disturbed, to the rounding of the wrap (ulp of 360)
     assert_allclose(run.error_deg, run.clean_deg - run.disturbed_deg, rtol=0, atol=2 * 360 * U)
-    assert run.settings["gyro"] == "FOG" and run.settings["minor_steps"] == 4
+    assert run.settings["gyro"] == "FOG" and run.settings["options"].minor_steps == 4
     assert simulate("FOG", prof, 10.0).measured_dps is None
 
 
@@ -137,7 +138,7 @@ def test_500_degrees_of_roll_has_no_wrap_jumps():
     # 50 deg/s for 10 s: clean and disturbed roll both wrap at +-180 (at slightly different
     # times); their difference must not jump by 360
     prof = constant_profile(50.0, 10.0)
-    run = simulate("MEMS", prof, 10.0, sources=ErrorSources(), seed=3)
+    run = simulate("MEMS", prof, 10.0, sources=ErrorSources(), options=SimOptions(seed=3))
     assert np.ptp(run.clean_deg[:, 0]) > 359.0                    # it did go round
     step = np.abs(np.diff(run.error_deg, axis=0)).max()
     # per 4 ms update the error changes by ~ (B + S a + w dK/K) * 4 ms ~ 6e-3 deg, + noise
@@ -157,7 +158,7 @@ def test_noise_roll_std_matches_closed_form():
     # (n - 1) s^2 / std^2 ~ chi^2(n - 1): two-sided 1e-6 bounds (about +-8 % for n = 2000).
     n_runs = 2000
     prof = np.zeros((n_runs, 2000, 3))
-    run = simulate("MEMS", prof, 0.0, 1000.0, sources=ErrorSources.only("noise"), seed=1)
+    run = simulate("MEMS", prof, 0.0, ErrorSources.only("noise"), SimOptions(seed=1))
     lo, hi = stats.chi2.ppf([5e-7, 1 - 5e-7], n_runs - 1) / (n_runs - 1)
     for idx in (125, 250, 500):                                  # t = 0.5, 1, 2 s
         t = run.t_s[idx]
@@ -174,8 +175,9 @@ def test_noise_std_other_convention_and_scale_factor():
     # sigma = N sqrt(fs/2), and the scale factor multiplies the noise too: std x (1 + dK/K)
     n_runs = 1000
     conv = Conventions(noise="sqrt_half_fs")
-    run = simulate("MEMS", np.zeros((n_runs, 1000, 3)), 0.0, 1000.0,
-                   sources=ErrorSources.only("noise", "scale_factor"), conventions=conv, seed=2)
+    run = simulate("MEMS", np.zeros((n_runs, 1000, 3)), 0.0,
+                   ErrorSources.only("noise", "scale_factor"),
+                   SimOptions(conventions=conv, seed=2))
     expected = closed_form.noise_angle_std_deg("MEMS", 1.0, 1000.0, conv, scale_factor=True)
     assert_allclose(expected, 0.0035 * np.sqrt(0.5) * 1.01, rtol=1e-14)
     lo, hi = stats.chi2.ppf([5e-7, 1 - 5e-7], n_runs - 1) / (n_runs - 1)
@@ -184,9 +186,9 @@ def test_noise_std_other_convention_and_scale_factor():
 
 def test_simulate_is_reproducible():
     prof = np.broadcast_to(constant_profile(10.0, 0.5), (3, 500, 3))
-    a = simulate("MEMS", prof, 10.0, seed=5)
-    b = simulate("MEMS", prof, 10.0, seed=5)
-    c = simulate("MEMS", prof, 10.0, seed=6)
+    a = simulate("MEMS", prof, 10.0, options=SimOptions(seed=5))
+    b = simulate("MEMS", prof, 10.0, options=SimOptions(seed=5))
+    c = simulate("MEMS", prof, 10.0, options=SimOptions(seed=6))
     assert a.error_deg.tobytes() == b.error_deg.tobytes()
     assert a.disturbed_deg.tobytes() == b.disturbed_deg.tobytes()
     assert not np.array_equal(a.error_deg, c.error_deg)
@@ -195,7 +197,8 @@ def test_simulate_is_reproducible():
 
 
 def test_source_breakdown_shares_the_noise():
-    out = experiment.source_breakdown("MEMS", 10.0, 10.0, 0.5, n_realisations=2, seed=9)
+    out = experiment.source_breakdown("MEMS", 10.0, 10.0, 0.5, options=SimOptions(seed=9),
+                                      n_realisations=2)
     assert list(out) == ["bias", "accel", "noise", "scale_factor", "all"]
     assert out["noise"].error_deg.shape == (2, 126, 3)
     assert out["bias"].error_deg.shape == (126, 3)
@@ -227,29 +230,42 @@ GOOD = np.zeros((100, 3))
     (dict(rate_dps=np.full((100, 3), -np.inf)), "rate_dps"),
     (dict(rate_dps=np.zeros((100, 2))), "rate_dps"),
     (dict(rate_dps=np.zeros(3)), "rate_dps"),
-    (dict(fs_hz=0.0), "fs_hz"),
-    (dict(fs_hz=-1000.0), "fs_hz"),
-    (dict(fs_hz=np.nan), "fs_hz"),
-    (dict(minor_steps=0), "minor_steps"),
-    (dict(minor_steps=-4), "minor_steps"),
-    (dict(minor_steps=2.5), "minor_steps"),
-    (dict(minor_steps=3), "multiple of minor_steps"),              # 100 samples
-    (dict(order=3), "order"),
+    (dict(options=SimOptions(minor_steps=3)), "multiple of minor_steps"),    # 100 samples
+    (dict(options=dict(minor_steps=4)), "options"),
     (dict(gyro="ring laser"), "unknown gyro"),
     (dict(gyro="mems.json"), "cannot be read"),
     (dict(accel_ms2=np.nan), "accel_ms2"),
 ])
 def test_simulate_bad_input(kwargs, match):
-    args = dict(gyro="MEMS", rate_dps=GOOD, accel_ms2=10.0, fs_hz=1000.0)
+    args = dict(gyro="MEMS", rate_dps=GOOD, accel_ms2=10.0)
     args.update(kwargs)
     with pytest.raises(ValueError, match=match):
         simulate(**args)
 
 
-def test_run_options_bad_input():
-    assert experiment.run_options()["minor_steps"] == 4
-    for kwargs, match in [(dict(minor_steps=0), "minor_steps"), (dict(taylor_order=1), "order"),
-                          (dict(seed=-1), "seed"), (dict(span="x"), "span"),
-                          (dict(bias_fraction="1"), "bias_fraction")]:
+@pytest.mark.parametrize("kwargs, match", [
+    (dict(fs_hz=0.0), "fs_hz"), (dict(fs_hz=-1000.0), "fs_hz"), (dict(fs_hz=np.nan), "fs_hz"),
+    (dict(minor_steps=0), "minor_steps"), (dict(minor_steps=-4), "minor_steps"),
+    (dict(minor_steps=2.5), "minor_steps"), (dict(taylor_order=3), "order"),
+    (dict(seed=-1), "seed"), (dict(seed=1.5), "seed"), (dict(coning="yes"), "coning"),
+    (dict(conventions={"span": "full"}), "conventions"),
+])
+def test_sim_options_bad_input(kwargs, match):
+    with pytest.raises(ValueError, match=match):
+        SimOptions(**kwargs)
+
+
+def test_sim_options_from_mapping_and_differences():
+    o = SimOptions.from_mapping({"fs_hz": 200.0}, {"span": "range", "disturbed_axes": [0]})
+    assert o.fs_hz == 200.0 and o.conventions.span == "range"
+    assert o.conventions.disturbed_axes == (0,)
+    assert o.differences() == {"fs_hz": 200.0, "span": "range", "disturbed_axes": (0,)}
+    assert SimOptions().differences() == {}
+    assert o.replace(span="full", seed=3).differences() == {"fs_hz": 200.0, "seed": 3,
+                                                             "disturbed_axes": (0,)}
+    for opts, conv, match in [({"fs": 1.0}, {}, "options: unknown field 'fs'"),
+                              ({}, {"spam": 1}, "conventions: unknown field 'spam'"),
+                              ({}, {"span": "x"}, "span"),
+                              ({}, {"bias_fraction": "1"}, "bias_fraction")]:
         with pytest.raises(ValueError, match=match):
-            experiment.run_options(**kwargs)
+            SimOptions.from_mapping(opts, conv)

@@ -13,8 +13,8 @@ n_samples, sample_times
     Sample count and sample mid-times of a run.
 constant_profile, step_profile, piecewise_linear_profile, successive_axes_profile
     True rate profiles, deg/s, shape (n_samples, 3) (the Signal Builder's role).
-run_options
-    Keyword arguments for simulate from a notebook's flat parameters, validated at once.
+SimOptions
+    Every simulation setting (sample rate, integrator, seed, conventions), validated once.
 ErrorRun
     Result of one experiment: times, clean and disturbed Euler angles, error.
 simulate
@@ -29,14 +29,15 @@ rate_sweep, accel_sweep
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass, field
 from typing import Mapping, Sequence
 
 import numpy as np
 
 from . import attitude
-from .sensors import (Conventions, ErrorSources, GyroSpec, _check_positive, measure,
-                      resolve_gyro)
+from ._validate import check_count, check_positive
+from .sensors import Conventions, ErrorSources, GyroSpec, measure, resolve_gyro
 from .units import DEG, RAD
 
 # 1 kHz: twice the widest bandwidth in Table 1 (laser, 500 Hz), so every gyro's band is
@@ -49,14 +50,14 @@ __all__ = [
     "DEFAULT_FS_HZ", "DEFAULT_MINOR_STEPS", "n_samples", "sample_times", "constant_profile",
     "step_profile", "piecewise_linear_profile", "successive_axes_profile", "ErrorRun",
     "simulate", "source_breakdown", "rate_sweep", "accel_sweep", "BREAKDOWN_SOURCES",
-    "model_output", "run_options",
+    "model_output", "SimOptions",
 ]
 
 
 def n_samples(duration_s: float, fs_hz: float) -> int:
     """round(duration * fs), checked to be a positive integer count."""
-    _check_positive("duration_s", duration_s)
-    _check_positive("fs_hz", fs_hz)
+    check_positive("duration_s", duration_s)
+    check_positive("fs_hz", fs_hz)
     n = int(round(duration_s * fs_hz))
     if n < 1 or abs(n - duration_s * fs_hz) > 1e-6 * max(1.0, n):
         raise ValueError(f"duration_s: duration_s * fs_hz must be a whole number of samples, "
@@ -173,6 +174,121 @@ def successive_axes_profile(rate_dps: float, axis_duration_s: float,
 
 
 @dataclass(frozen=True)
+class SimOptions:
+    """Every simulation setting the paper leaves open, validated once.
+
+    One object carries them through simulate, the sweeps, the ensembles and the studies, so
+    that no function re-declares (and re-validates) the same keywords.
+
+    Attributes
+    ----------
+    fs_hz : float
+        Gyro sample rate = minor-step rate, Hz. Default DEFAULT_FS_HZ (1 kHz).
+    minor_steps : int
+        Minor steps (gyro samples) per attitude update, Savage's l. Default 4.
+    taylor_order : int or None
+        None: exact quaternion update; an even order: the Taylor truncation of Eq. 23.
+    coning : bool
+        Include the coning term beta of Eqs. 14-19. Default True.
+    seed : int
+        Noise seed (>= 0); the same seed gives the same numbers.
+    conventions : Conventions
+        The gyro model's open choices (span, fractions, noise discretisation, ...).
+    """
+
+    fs_hz: float = DEFAULT_FS_HZ
+    minor_steps: int = DEFAULT_MINOR_STEPS
+    taylor_order: int | None = None
+    coning: bool = True
+    seed: int = 0
+    conventions: Conventions = field(default_factory=Conventions)
+
+    def __post_init__(self):
+        object.__setattr__(self, "fs_hz", check_positive("fs_hz", self.fs_hz))
+        object.__setattr__(self, "minor_steps", check_count("minor_steps", self.minor_steps))
+        if self.taylor_order is not None:
+            attitude.quaternion_increments(np.zeros(3), self.taylor_order)  # validates it
+        if not isinstance(self.coning, (bool, np.bool_)):
+            raise ValueError(f"coning: must be True or False, got {self.coning!r}")
+        object.__setattr__(self, "coning", bool(self.coning))
+        object.__setattr__(self, "seed", check_count("seed", self.seed, minimum=0))
+        if not isinstance(self.conventions, Conventions):
+            raise ValueError(f"conventions: must be a Conventions, got "
+                             f"{type(self.conventions).__name__}")
+
+    @classmethod
+    def from_mapping(cls, options: Mapping | None = None,
+                     conventions: Mapping | None = None) -> "SimOptions":
+        """From a notebook's two mappings: simulation fields and Conventions fields.
+
+        Parameters
+        ----------
+        options : mapping, optional
+            Any fields of SimOptions except conventions (fs_hz, minor_steps, taylor_order,
+            coning, seed).
+        conventions : mapping, optional
+            Any fields of Conventions (span, bias_fraction, noise, disturbed_axes, ...).
+
+        Raises
+        ------
+        ValueError
+            For an unknown field (naming the allowed ones) or an invalid value.
+        """
+        options = dict(options or {})
+        conventions = dict(conventions or {})
+        allowed = [f.name for f in dataclasses.fields(cls) if f.name != "conventions"]
+        for k in options:
+            if k not in allowed:
+                raise ValueError(f"options: unknown field {k!r}; allowed: {', '.join(allowed)}")
+        conv_allowed = [f.name for f in dataclasses.fields(Conventions)]
+        for k in conventions:
+            if k not in conv_allowed:
+                raise ValueError(f"conventions: unknown field {k!r}; allowed: "
+                                 f"{', '.join(conv_allowed)}")
+        if "disturbed_axes" in conventions:
+            conventions["disturbed_axes"] = tuple(conventions["disturbed_axes"])
+        return cls(conventions=Conventions(**conventions), **options)
+
+    def replace(self, **changes) -> "SimOptions":
+        """A copy with some fields changed (validated); conventions fields are accepted too."""
+        conv_names = {f.name for f in dataclasses.fields(Conventions)}
+        conv = {k: changes.pop(k) for k in list(changes) if k in conv_names}
+        if conv:
+            changes["conventions"] = changes.get("conventions", self.conventions).replace(**conv)
+        return dataclasses.replace(self, **changes)
+
+    def differences(self, other: "SimOptions | None" = None) -> dict:
+        """The fields (conventions flattened in) whose values differ from ``other``.
+
+        Parameters
+        ----------
+        other : SimOptions, optional
+            Default: SimOptions() (the library's defaults).
+
+        Returns
+        -------
+        dict name -> value of this object, in field order; empty when they agree.
+        """
+        other = SimOptions() if other is None else other
+        out = {}
+        for f in dataclasses.fields(self):
+            if f.name == "conventions":
+                for g in dataclasses.fields(Conventions):
+                    a = getattr(self.conventions, g.name)
+                    if a != getattr(other.conventions, g.name):
+                        out[g.name] = a
+            elif getattr(self, f.name) != getattr(other, f.name):
+                out[f.name] = getattr(self, f.name)
+        return out
+
+    def check_length(self, n: int, name: str = "duration_s") -> None:
+        """ValueError unless n samples are a whole number (>= 1) of attitude updates."""
+        if n < self.minor_steps or n % self.minor_steps:
+            raise ValueError(f"{name}: {n} samples at {self.fs_hz:g} Hz are not a whole number "
+                             f"of attitude updates of minor_steps = {self.minor_steps}")
+
+
+@dataclass(frozen=True)
 class ErrorRun:
     """One experiment (or a batch of them).
 
@@ -209,10 +325,9 @@ class ErrorRun:
 
 
 def simulate(gyro: "str | GyroSpec | Mapping", rate_dps: np.ndarray,
-             accel_ms2: "float | np.ndarray" = 0.0, fs_hz: float = DEFAULT_FS_HZ,
-             sources: ErrorSources = ErrorSources(), conventions: Conventions = Conventions(),
-             minor_steps: int = DEFAULT_MINOR_STEPS, order: int | None = None,
-             coning: bool = True, seed: "int | np.random.Generator | None" = 0,
+             accel_ms2: "float | np.ndarray" = 0.0, sources: ErrorSources = ErrorSources(),
+             options: SimOptions = SimOptions(),
+             rng: "int | np.random.Generator | np.random.SeedSequence | None" = None,
              keep_measured: bool = False) -> ErrorRun:
     """The experiment of Fig. 4 for a batch of rate profiles.
 
@@ -224,14 +339,13 @@ def simulate(gyro: "str | GyroSpec | Mapping", rate_dps: np.ndarray,
         True body rates at the sample mid-times, deg/s.
     accel_ms2 : float or ndarray broadcastable to (..., n_samples)
         Resultant acceleration a_r, m/s^2.
-    fs_hz : float
-        Gyro sample rate = minor-step rate, Hz.
-    sources, conventions
-        See gyro_attitude.sensors.
-    minor_steps, order, coning
-        See gyro_attitude.attitude.integrate. n_samples must be a multiple of minor_steps.
-    seed : int or numpy Generator
-        Noise seed. Same seed, same numbers.
+    sources : ErrorSources
+        The terms of Eq. 1 that are on.
+    options : SimOptions
+        Sample rate, integrator settings, seed and conventions. n_samples must be a multiple
+        of options.minor_steps.
+    rng : int, Generator or SeedSequence, optional
+        Overrides options.seed for the noise (the ensembles pass one per chunk).
     keep_measured : bool
         Also return the gyro output.
 
@@ -240,31 +354,34 @@ def simulate(gyro: "str | GyroSpec | Mapping", rate_dps: np.ndarray,
     ErrorRun
     """
     spec = resolve_gyro(gyro)
-    _check_positive("fs_hz", fs_hz)
+    if not isinstance(options, SimOptions):
+        raise ValueError(f"options: must be a SimOptions, got {type(options).__name__}")
     rate = np.asarray(rate_dps, dtype=float)
     if rate.ndim < 2 or rate.shape[-1] != 3:
         raise ValueError(f"rate_dps: must have shape (..., n_samples, 3), got {rate.shape}")
     if not np.all(np.isfinite(rate)):
         raise ValueError("rate_dps: must be finite")
-    dt = 1.0 / fs_hz
+    fs, steps, order, coning = options.fs_hz, options.minor_steps, options.taylor_order, \
+        options.coning
+    dt = 1.0 / fs
     rate_rps = rate * DEG
-    measured = measure(spec, rate_rps, accel_ms2, fs_hz, sources, conventions, seed)
-    q_dist = attitude.integrate(measured * dt, minor_steps, order, coning)
+    seed = options.seed if rng is None else rng
+    measured = measure(spec, rate_rps, accel_ms2, fs, sources, options.conventions, seed)
+    q_dist = attitude.integrate(measured * dt, steps, order, coning)
     lead = rate.shape[:-2]
     flat = rate.reshape((-1,) + rate.shape[-2:])
     if flat.shape[0] > 1 and np.array_equal(flat, np.broadcast_to(flat[:1], flat.shape)):
         # every run has the same true profile (noise ensembles): integrate it once
-        q_one = attitude.integrate(flat[0] * DEG * dt, minor_steps, order, coning)
+        q_one = attitude.integrate(flat[0] * DEG * dt, steps, order, coning)
         q_clean = np.broadcast_to(q_one, lead + q_one.shape)
         clean = np.broadcast_to(attitude.quat_to_euler(q_one) * RAD, lead + q_one.shape[:-1]
                                 + (3,))
     else:
-        q_clean = attitude.integrate(rate_rps * dt, minor_steps, order, coning)
+        q_clean = attitude.integrate(rate_rps * dt, steps, order, coning)
         clean = attitude.quat_to_euler(q_clean) * RAD
     dist = attitude.quat_to_euler(q_dist) * RAD
-    t = np.arange(q_clean.shape[-2]) * minor_steps * dt
-    settings = dict(gyro=spec.name, sources=sources, conventions=conventions, fs_hz=fs_hz,
-                    minor_steps=minor_steps, order=order, coning=coning, seed=seed)
+    t = np.arange(q_clean.shape[-2]) * steps * dt
+    settings = dict(gyro=spec.name, sources=sources, options=options, seed=seed)
     return ErrorRun(t, clean, dist, attitude.wrap_deg(clean - dist),
                     measured * RAD if keep_measured else None, settings)
 
@@ -280,8 +397,9 @@ BREAKDOWN_SOURCES = {
 
 
 def source_breakdown(gyro, rate_dps, accel_ms2: float, duration_s: float,
-                     fs_hz: float = DEFAULT_FS_HZ, include_scale_factor: bool = True,
-                     n_realisations: int = 1, **kwargs) -> dict[str, ErrorRun]:
+                     panels: Sequence[str] = tuple(BREAKDOWN_SOURCES),
+                     options: SimOptions = SimOptions(),
+                     n_realisations: int = 1) -> dict[str, ErrorRun]:
     """Each error source alone and all together, for one constant rate (Figs. 5-10).
 
     Parameters
@@ -292,36 +410,36 @@ def source_breakdown(gyro, rate_dps, accel_ms2: float, duration_s: float,
         Constant true rate (a scalar is on the roll axis).
     accel_ms2 : float
     duration_s : float
-    include_scale_factor : bool
-        Figs. 5-7 show bias, acceleration, noise and all errors; Figs. 8-10 add the scale factor
-        alone. In both the "all" run has every source on (Eq. 1 complete).
+    panels : sequence of str
+        Keys of BREAKDOWN_SOURCES to run, in order. Figs. 5-7 show bias, accel, noise and all;
+        Figs. 8-10 add scale_factor. The "all" run has every source on (Eq. 1 complete).
+    options : SimOptions
     n_realisations : int
         Noise realisations (leading batch axis of the noisy runs); the same seed gives the
         "noise" and the "all" runs the same noise.
-    **kwargs
-        Passed to simulate (conventions, minor_steps, order, coning, seed).
 
     Returns
     -------
-    dict of ErrorRun, keyed "bias", "accel", "noise", ["scale_factor",] "all".
+    dict of ErrorRun, keyed by panel.
     """
-    if isinstance(n_realisations, bool) or not isinstance(n_realisations, (int, np.integer)) \
-            or n_realisations < 1:
-        raise ValueError(f"n_realisations: must be an integer >= 1, got {n_realisations!r}")
-    profile = constant_profile(rate_dps, duration_s, fs_hz)
+    check_count("n_realisations", n_realisations)
+    for key in panels:
+        if key not in BREAKDOWN_SOURCES:
+            raise ValueError(f"panels: unknown panel {key!r}; allowed: "
+                             f"{', '.join(BREAKDOWN_SOURCES)}")
+    profile = constant_profile(rate_dps, duration_s, options.fs_hz)
     out = {}
-    for key, src in BREAKDOWN_SOURCES.items():
-        if key == "scale_factor" and not include_scale_factor:
-            continue
+    for key in panels:
+        src = BREAKDOWN_SOURCES[key]
         prof = profile if not src.noise else np.broadcast_to(profile, (n_realisations,)
                                                              + profile.shape)
-        out[key] = simulate(gyro, prof, accel_ms2, fs_hz, sources=src, **kwargs)
+        out[key] = simulate(gyro, prof, accel_ms2, src, options)
     return out
 
 
 def rate_sweep(gyro, rates_dps, accel_ms2: float, duration_s: float,
-               fs_hz: float = DEFAULT_FS_HZ, sources: ErrorSources = ErrorSources(),
-               axis: int = 0, **kwargs) -> ErrorRun:
+               sources: ErrorSources = ErrorSources(), options: SimOptions = SimOptions(),
+               axis: int = 0) -> ErrorRun:
     """Runs at each constant input rate on one axis (Figs. 11-16), as one batch.
 
     Parameters
@@ -339,15 +457,15 @@ def rate_sweep(gyro, rates_dps, accel_ms2: float, duration_s: float,
         raise ValueError(f"rates_dps: must be a finite 1-D array, got shape {rates.shape}")
     if axis not in (0, 1, 2):
         raise ValueError(f"axis: must be 0, 1 or 2, got {axis!r}")
-    n = n_samples(duration_s, fs_hz)
+    n = n_samples(duration_s, options.fs_hz)
     profile = np.zeros((rates.size, n, 3))
     profile[:, :, axis] = rates[:, None]
-    return simulate(gyro, profile, accel_ms2, fs_hz, sources=sources, **kwargs)
+    return simulate(gyro, profile, accel_ms2, sources, options)
 
 
 def accel_sweep(gyro, accels_ms2, rate_dps: float, duration_s: float,
-                fs_hz: float = DEFAULT_FS_HZ, sources: ErrorSources = ErrorSources(),
-                **kwargs) -> ErrorRun:
+                sources: ErrorSources = ErrorSources(),
+                options: SimOptions = SimOptions()) -> ErrorRun:
     """Runs at each constant acceleration, with a constant roll rate (Fig. 17), as one batch.
 
     Parameters
@@ -361,15 +479,14 @@ def accel_sweep(gyro, accels_ms2, rate_dps: float, duration_s: float,
     acc = np.asarray(accels_ms2, dtype=float)
     if acc.ndim != 1 or not np.all(np.isfinite(acc)):
         raise ValueError(f"accels_ms2: must be a finite 1-D array, got shape {acc.shape}")
-    profile = np.broadcast_to(constant_profile(rate_dps, duration_s, fs_hz),
-                              (acc.size, n_samples(duration_s, fs_hz), 3))
-    return simulate(gyro, profile, acc[:, None], fs_hz, sources=sources, **kwargs)
+    fs = options.fs_hz
+    profile = np.broadcast_to(constant_profile(rate_dps, duration_s, fs),
+                              (acc.size, n_samples(duration_s, fs), 3))
+    return simulate(gyro, profile, acc[:, None], sources, options)
 
 
 def model_output(gyro, rate_dps, accel_ms2: float, duration_s: float,
-                 fs_hz: float = DEFAULT_FS_HZ, sources: ErrorSources = ErrorSources(),
-                 conventions: Conventions = Conventions(),
-                 seed: "int | np.random.Generator | None" = 0):
+                 sources: ErrorSources = ErrorSources(), options: SimOptions = SimOptions()):
     """The gyro model's output for a constant true rate (Fig. 3).
 
     Returns
@@ -380,36 +497,8 @@ def model_output(gyro, rate_dps, accel_ms2: float, duration_s: float,
         True and measured rates, deg/s.
     """
     spec = resolve_gyro(gyro)
-    profile = constant_profile(rate_dps, duration_s, fs_hz)
-    out = measure(spec, profile * DEG, accel_ms2, fs_hz, sources, conventions, seed) * RAD
-    return sample_times(duration_s, fs_hz), profile, out
-
-
-def run_options(span: str = "full", bias_fraction: float = 1.0,
-                scale_factor_fraction: float = 1.0, accel_sensitivity_fraction: float = 1.0,
-                noise: str = "sqrt_fs", saturate: bool = True, bandlimit: bool = False,
-                disturbed_axes=(0, 1, 2), minor_steps: int = DEFAULT_MINOR_STEPS, taylor_order: int | None = None,
-                coning: bool = True, seed: int = 0) -> dict:
-    """Keyword arguments for simulate() and the sweeps, from flat (papermill) parameters.
-
-    Everything is validated here, so a notebook with an impossible value stops in its first
-    cell after the parameters, with a ValueError naming the parameter.
-
-    Returns
-    -------
-    dict with keys conventions, minor_steps, order, coning, seed.
-    """
-    conv = Conventions(span=span, bias_fraction=bias_fraction,
-                       scale_factor_fraction=scale_factor_fraction,
-                       accel_sensitivity_fraction=accel_sensitivity_fraction, noise=noise,
-                       saturate=bool(saturate), bandlimit=bool(bandlimit),
-                       disturbed_axes=tuple(disturbed_axes))
-    if isinstance(minor_steps, bool) or not isinstance(minor_steps, (int, np.integer)) \
-            or minor_steps < 1:
-        raise ValueError(f"minor_steps: must be an integer >= 1, got {minor_steps!r}")
-    if taylor_order is not None:
-        attitude.quaternion_increments(np.zeros(3), taylor_order)  # validates the order
-    if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
-        raise ValueError(f"seed: must be an integer >= 0, got {seed!r}")
-    return dict(conventions=conv, minor_steps=int(minor_steps), order=taylor_order,
-                coning=bool(coning), seed=int(seed))
+    fs = options.fs_hz
+    profile = constant_profile(rate_dps, duration_s, fs)
+    out = measure(spec, profile * DEG, accel_ms2, fs, sources, options.conventions,
+                  options.seed) * RAD
+    return sample_times(duration_s, fs), profile, out

@@ -1,0 +1,106 @@
+"""The house plot style, shared by every figure of the repository.
+
+One style for every figure: labelled axes with units, the Okabe-Ito colour-blind-safe palette
+(Okabe & Ito 2008, "Color Universal Design"), published values marked the same way everywhere,
+files saved without volatile metadata (no software version or date in PNG/SVG, a fixed SVG hash
+salt) and written to a temporary name then moved into place, so that a failed run leaves no
+finished-looking file. The backend is left to the caller (inline in Jupyter; the notebook runner
+sets MPLBACKEND=Agg).
+
+API
+---
+OKABE_ITO, GYRO_COLOURS, SOURCE_COLOURS, SOURCE_LABELS, PUBLISHED_STYLE, EXPLAINED_STYLE
+    The palette and its fixed assignments.
+use_style
+    Apply the house rcParams (called on import of gyro_attitude.report).
+savefig
+    Save a figure as <stem>.png and <stem>.svg, reproducibly and atomically; returns the paths.
+mark_published
+    The marker of a published value.
+gyro_colour
+    The colour of a gyro (a fixed one for Table 1's, the palette in turn for others).
+"""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+
+import matplotlib
+import matplotlib.pyplot as plt
+import numpy as np
+
+__all__ = ["OKABE_ITO", "GYRO_COLOURS", "SOURCE_COLOURS", "SOURCE_LABELS", "PUBLISHED_STYLE",
+           "EXPLAINED_STYLE", "use_style", "savefig", "mark_published", "gyro_colour"]
+
+OKABE_ITO = {
+    "black": "#000000", "orange": "#E69F00", "sky": "#56B4E9", "green": "#009E73",
+    "yellow": "#F0E442", "blue": "#0072B2", "vermillion": "#D55E00", "purple": "#CC79A7",
+}
+GYRO_COLOURS = {"MEMS": OKABE_ITO["vermillion"], "FOG": OKABE_ITO["blue"],
+                "laser": OKABE_ITO["green"]}
+SOURCE_COLOURS = {"bias": OKABE_ITO["vermillion"], "accel": OKABE_ITO["orange"],
+                  "noise": OKABE_ITO["sky"], "scale_factor": OKABE_ITO["purple"],
+                  "rate_random_walk": OKABE_ITO["green"],
+                  "bias_instability": OKABE_ITO["yellow"], "all": OKABE_ITO["black"]}
+SOURCE_LABELS = {"bias": r"bias only ($B \neq 0$)", "accel": r"acceleration only ($S \neq 0$)",
+                 "noise": r"noise only ($\nu \neq 0$)",
+                 "scale_factor": r"scale factor only ($\Delta K \neq 0$)",
+                 "rate_random_walk": "rate random walk only",
+                 "bias_instability": "bias instability only",
+                 "all": "all errors"}
+PUBLISHED_STYLE = dict(marker="*", markersize=13, color=OKABE_ITO["orange"],
+                       markeredgecolor="black", linestyle="none", zorder=5)
+# the curve of the best-supported explanation of the paper's numbers, beside the face value
+EXPLAINED_STYLE = dict(color=OKABE_ITO["green"], lw=1.2, ls="-.", zorder=4)
+_OTHER_COLOURS = [OKABE_ITO[k] for k in ("purple", "orange", "sky", "black", "yellow")]
+
+
+def use_style() -> None:
+    """The house rcParams."""
+    plt.rcParams.update({
+        "figure.dpi": 100, "savefig.dpi": 110, "font.size": 9, "axes.titlesize": 9.5,
+        "axes.grid": True, "grid.alpha": 0.3, "axes.spines.top": False,
+        "axes.spines.right": False, "legend.fontsize": 8, "legend.frameon": False,
+        "axes.prop_cycle": matplotlib.cycler(color=list(OKABE_ITO.values())[1:]),
+        "svg.hashsalt": "gyro-attitude", "svg.fonttype": "none",
+        "axes.formatter.useoffset": False, "axes.formatter.limits": (-3, 4),
+    })
+
+
+def gyro_colour(name: str, index: int = 0) -> str:
+    """Table 1's gyros keep their colour; any other gyro takes the index-th spare colour."""
+    return GYRO_COLOURS.get(name, _OTHER_COLOURS[index % len(_OTHER_COLOURS)])
+
+
+def savefig(fig, stem: "str | Path") -> list[Path]:
+    """Save ``fig`` as stem.png and stem.svg without volatile metadata; close it.
+
+    Each file is written to a temporary name in the same folder and renamed into place.
+
+    Returns
+    -------
+    list of Path
+        [png, svg].
+    """
+    stem = Path(stem)
+    stem.parent.mkdir(parents=True, exist_ok=True)
+    written = []
+    for ext, meta in (("png", {"Software": None}),
+                      ("svg", {"Date": None, "Creator": None})):
+        final = stem.with_name(stem.name + "." + ext)
+        tmp = final.with_name(f"{stem.name}.tmp.{os.getpid()}.{ext}")
+        try:
+            fig.savefig(tmp, format=ext, metadata=meta)
+            os.replace(tmp, final)
+        finally:
+            if tmp.exists():
+                tmp.unlink()
+        written.append(final)
+    plt.close(fig)
+    return written
+
+
+def mark_published(ax, x, y, label: str | None = "published") -> None:
+    """A published value as an orange star (label once per axes)."""
+    ax.plot(np.atleast_1d(x), np.atleast_1d(y), label=label, **PUBLISHED_STYLE)
