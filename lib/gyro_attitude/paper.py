@@ -1,0 +1,498 @@
+"""The paper as data: each figure's conditions and each number it quotes.
+
+Two files, written once and read from here by everything else (notebooks, the comparison, the
+marks on the plots):
+
+- data/figures.csv: one row per figure (Figs. 3, 5-17): kind (model_output, breakdown, surface),
+  gyro(s), input rate, acceleration, duration, the error sources (panels), the swept variable and
+  its range, the conditions the paper leaves unstated, and the sentence the conditions come from.
+- data/published.csv: every number and claim of Section 4 with its sentence; a numeric row names
+  its figure, gyro, error source, swept value ``x`` (surfaces) and read time ``t_s``, and carries
+  the value both as printed (``printed``) and as a number.
+
+A result id ("fig11.mems.total.m50") is built by one function, result_id, from those fields and
+never parsed back into numbers.
+
+API
+---
+SOURCE_TAGS
+    Error-source key -> the id's source part ("scale_factor" -> "scale", "all" -> "total").
+FigureSpec, figures, figure
+    The conditions of each figure.
+Published, published, published_for_figure, Claim, claims
+    The quoted numbers (with their rounding intervals) and qualitative claims.
+result_id
+    The id of a reproduced number.
+parse_printed, printed_interval
+    A printed value ("-3.98·10^-6", "-10^-3", "2") as a float, and the interval its digits allow.
+FigureRun, figure_run
+    The conditions of one notebook run, resolved against the paper's, with what differs.
+case_closed_form_deg, case_noise_sigma_deg, case_simulated_deg
+    One published number's experiment: exact noise-free value, noise std, one seeded simulation.
+"""
+
+from __future__ import annotations
+
+import re
+from dataclasses import dataclass, field
+from decimal import Decimal
+from functools import lru_cache
+from importlib import resources
+from typing import Mapping
+
+import numpy as np
+import pandas as pd
+
+from . import closed_form
+from .experiment import SimOptions, constant_profile, simulate
+from .sensors import GYRO_NAMES, Conventions, ErrorSources
+
+__all__ = ["SOURCE_TAGS", "FigureSpec", "figures", "figure", "Published", "published",
+           "published_for_figure", "Claim", "claims", "result_id", "parse_printed",
+           "printed_interval", "FigureRun", "figure_run", "case_closed_form_deg",
+           "case_noise_sigma_deg", "case_simulated_deg", "FIGURE_KINDS", "SWEEP_UNITS"]
+
+FIGURES_CSV = "figures.csv"
+PUBLISHED_CSV = "published.csv"
+SOURCE_TAGS = {"bias": "bias", "accel": "accel", "noise": "noise", "scale_factor": "scale",
+               "all": "total"}
+FIGURE_KINDS = ("model_output", "breakdown", "surface")
+SWEEP_UNITS = {"rate": "deg/s", "accel": "m/s^2"}
+
+
+def _sources(key: str) -> ErrorSources:
+    return ErrorSources() if key == "all" else ErrorSources.only(key)
+
+
+def _read(name: str) -> pd.DataFrame:
+    with resources.files(__package__).joinpath("data", name).open() as f:
+        return pd.read_csv(f, dtype=str, keep_default_na=False)
+
+
+def _num(s: str) -> float | None:
+    return float(s) if s != "" else None
+
+
+# --------------------------------------------------------------------------- figures
+
+@dataclass(frozen=True)
+class FigureSpec:
+    """One figure's conditions, as the paper states them (data/figures.csv).
+
+    Attributes
+    ----------
+    figure : str
+        "fig03" ... "fig17".
+    kind : {"model_output", "breakdown", "surface"}
+    gyros : tuple of str
+        Table 1 gyro names.
+    rate_dps, accel_ms2 : float or None
+        Constant input rate (roll axis) and acceleration; None for the swept one.
+    duration_s : float
+    panels : tuple of str
+        Error-source keys (experiment.BREAKDOWN_SOURCES) shown; a surface has one.
+    sweep : {"rate", "accel"} or None
+    sweep_min, sweep_max, sweep_step : float or None
+    unstated : tuple of str
+        Conditions the paper does not state (our choice, documented as such).
+    sentence : str
+        The paper's sentence the conditions come from.
+    """
+
+    figure: str
+    kind: str
+    gyros: tuple
+    rate_dps: float | None
+    accel_ms2: float | None
+    duration_s: float
+    panels: tuple
+    sweep: str | None
+    sweep_min: float | None
+    sweep_max: float | None
+    sweep_step: float | None
+    unstated: tuple
+    sentence: str
+
+    @property
+    def number(self) -> int:
+        """The figure's number in the paper."""
+        return int(self.figure[3:])
+
+    @property
+    def gyro(self) -> str:
+        """The figure's single gyro (ValueError for Fig. 3, which shows three)."""
+        if len(self.gyros) != 1:
+            raise ValueError(f"figure: {self.figure} shows {len(self.gyros)} gyros")
+        return self.gyros[0]
+
+    @property
+    def sources(self) -> ErrorSources:
+        """The error sources of a surface (its single panel)."""
+        return _sources(self.panels[-1])
+
+    def sweep_values(self) -> np.ndarray:
+        """The swept values sweep_min, sweep_min + step, ..., sweep_max, shape (n,)."""
+        if self.sweep is None:
+            raise ValueError(f"figure: {self.figure} has no swept variable")
+        n = int(round((self.sweep_max - self.sweep_min) / self.sweep_step)) + 1
+        return self.sweep_min + self.sweep_step * np.arange(n)
+
+    @property
+    def sweep_unit(self) -> str:
+        return SWEEP_UNITS[self.sweep]
+
+
+@lru_cache(maxsize=1)
+def _figures() -> dict:
+    out = {}
+    for r in _read(FIGURES_CSV).to_dict("records"):
+        kind = r["kind"]
+        if kind not in FIGURE_KINDS:
+            raise ValueError(f"figures.csv: {r['figure']}: unknown kind {kind!r}")
+        out[r["figure"]] = FigureSpec(
+            figure=r["figure"], kind=kind, gyros=tuple(r["gyros"].split()),
+            rate_dps=_num(r["rate_dps"]), accel_ms2=_num(r["accel_ms2"]),
+            duration_s=float(r["duration_s"]), panels=tuple(r["panels"].split()),
+            sweep=r["sweep"] or None, sweep_min=_num(r["sweep_min"]),
+            sweep_max=_num(r["sweep_max"]), sweep_step=_num(r["sweep_step"]),
+            unstated=tuple(r["unstated"].split()), sentence=r["sentence"])
+    return out
+
+
+def figures() -> dict[str, FigureSpec]:
+    """Every figure's conditions, keyed "fig03" ... "fig17", in file order."""
+    return dict(_figures())
+
+
+def figure(name: str) -> FigureSpec:
+    """One figure's conditions (ValueError naming the allowed figures)."""
+    f = _figures()
+    if name not in f:
+        raise ValueError(f"figure: must be one of {', '.join(f)}, got {name!r}")
+    return f[name]
+
+
+# --------------------------------------------------------------------------- ids and digits
+
+def _point_tag(sweep: str, x: float) -> str:
+    mag = f"{abs(x):g}"
+    if sweep == "accel":
+        return f"a{mag}"
+    return ("m" if x < 0 else "p") + mag
+
+
+def result_id(figure: str, gyro: str, source: str, sweep: str | None = None,
+              x: float | None = None) -> str:
+    """The id of a reproduced number, as published.csv spells it.
+
+    Parameters
+    ----------
+    figure : str
+        "fig05" ...
+    gyro : str
+        Gyro name (lower-cased in the id).
+    source : str
+        A key of SOURCE_TAGS.
+    sweep : {"rate", "accel"}, optional
+        With ``x``, for a point of a surface.
+    x : float, optional
+        The swept value: "m50" for -50 deg/s, "p50" for +50 deg/s, "a50" for 50 m/s^2.
+    """
+    if source not in SOURCE_TAGS:
+        raise ValueError(f"source: must be one of {', '.join(SOURCE_TAGS)}, got {source!r}")
+    base = f"{figure}.{gyro.lower()}.{SOURCE_TAGS[source]}"
+    if (sweep is None) != (x is None):
+        raise ValueError("sweep, x: give both (a surface point) or neither")
+    if sweep is None:
+        return base
+    if sweep not in SWEEP_UNITS:
+        raise ValueError(f"sweep: must be 'rate' or 'accel', got {sweep!r}")
+    return f"{base}.{_point_tag(sweep, float(x))}"
+
+
+_PRINTED = re.compile(r"^([+-]?)(\d+(?:\.\d+)?)?(?:(?:·|\*|x)?10\^([+-]?\d+))?$")
+
+
+def _printed_parts(printed: str) -> tuple[int, Decimal, int]:
+    s = printed.replace(" ", "")
+    m = _PRINTED.match(s)
+    if not m or (m.group(2) is None and m.group(3) is None):
+        raise ValueError(f"printed: not a printed number like '-0.4', '2', '-10^-3' or "
+                         f"'-3.98·10^-6', got {printed!r}")
+    sign = -1 if m.group(1) == "-" else 1
+    mantissa = Decimal(m.group(2) or "1")
+    exponent = int(m.group(3) or 0)
+    return sign, mantissa, exponent
+
+
+def parse_printed(printed: str) -> float:
+    """The value of a number as the paper prints it: "-3.98·10^-6" -> -3.98e-6."""
+    sign, mant, exp = _printed_parts(printed)
+    return float(sign * mant.scaleb(exp))
+
+
+def printed_interval(printed: str) -> tuple[float, float]:
+    """The interval a printed value's digits allow: half a unit of its last digit either side.
+
+    "-0.4" -> (-0.45, -0.35); "2" -> (1.5, 2.5); "-10^-3" -> (-1.5e-3, -0.5e-3);
+    "-3.98·10^-6" -> (-3.985e-6, -3.975e-6).
+
+    Returns
+    -------
+    (low, high) : tuple of float, low < high.
+    """
+    sign, mant, exp = _printed_parts(printed)
+    half = Decimal(5).scaleb(mant.as_tuple().exponent - 1)
+    a = sign * (mant - half).scaleb(exp)
+    b = sign * (mant + half).scaleb(exp)
+    return (float(min(a, b)), float(max(a, b)))
+
+
+# --------------------------------------------------------------------------- published values
+
+@dataclass(frozen=True)
+class Published:
+    """One number the paper quotes (a roll error at t_s), with its experiment.
+
+    Attributes
+    ----------
+    id, figure, gyro, source : str
+        source is a key of SOURCE_TAGS.
+    x : float or None
+        The swept value of a surface point (deg/s or m/s^2), None on a breakdown figure.
+    t_s : float
+        When the value is read.
+    printed : str
+        As printed in the paper.
+    value : float
+    unit : str
+    sentence : str
+    """
+
+    id: str
+    figure: str
+    gyro: str
+    source: str
+    x: float | None
+    t_s: float
+    printed: str
+    value: float
+    unit: str
+    sentence: str
+
+    @property
+    def spec(self) -> FigureSpec:
+        return figure(self.figure)
+
+    @property
+    def sweep(self) -> str | None:
+        return self.spec.sweep
+
+    @property
+    def rate_dps(self) -> float:
+        """Constant roll rate of the experiment, deg/s."""
+        return self.x if self.sweep == "rate" else self.spec.rate_dps
+
+    @property
+    def accel_ms2(self) -> float:
+        """Constant acceleration of the experiment, m/s^2."""
+        return self.x if self.sweep == "accel" else self.spec.accel_ms2
+
+    @property
+    def sources(self) -> ErrorSources:
+        return _sources(self.source)
+
+    @property
+    def interval(self) -> tuple[float, float]:
+        """(low, high) allowed by the printed digits (printed_interval)."""
+        return printed_interval(self.printed)
+
+
+@dataclass(frozen=True)
+class Claim:
+    """A qualitative claim of the paper (id claim.*), with its sentence."""
+
+    id: str
+    figure: str
+    gyro: str
+    claim: str
+    value: float | None
+    unit: str
+    sentence: str
+
+
+@lru_cache(maxsize=1)
+def _published() -> tuple[dict, dict]:
+    nums, cls = {}, {}
+    for r in _read(PUBLISHED_CSV).to_dict("records"):
+        if r["id"].startswith("claim."):
+            cls[r["id"]] = Claim(r["id"], r["figure"], r["gyro"], r["claim"], _num(r["value"]),
+                                 r["unit"], r["sentence"])
+            continue
+        nums[r["id"]] = Published(
+            id=r["id"], figure=r["figure"], gyro=r["gyro"], source=r["source"],
+            x=_num(r["x"]), t_s=float(r["t_s"]), printed=r["printed"],
+            value=float(r["value"]), unit=r["unit"], sentence=r["sentence"])
+    return nums, cls
+
+
+def published() -> dict[str, Published]:
+    """Every quoted number, keyed by id, in file order."""
+    return dict(_published()[0])
+
+
+def published_for_figure(figure_name: str) -> list[Published]:
+    """The quoted numbers of one figure."""
+    figure(figure_name)
+    return [p for p in _published()[0].values() if p.figure == figure_name]
+
+
+def claims() -> dict[str, Claim]:
+    """Every qualitative claim, keyed by id."""
+    return dict(_published()[1])
+
+
+def _case(id_: str) -> Published:
+    nums = _published()[0]
+    if id_ not in nums:
+        raise ValueError(f"id: unknown published number {id_!r}; allowed: {', '.join(nums)}")
+    return nums[id_]
+
+
+# --------------------------------------------------------------------------- one run
+
+@dataclass(frozen=True)
+class FigureRun:
+    """The conditions of one run of a figure notebook, resolved against the paper's.
+
+    Attributes
+    ----------
+    spec : FigureSpec
+        The paper's conditions.
+    gyros : tuple of str
+    rate_dps, accel_ms2 : float or None
+    duration_s : float
+    sweep_values : ndarray or None
+    options : SimOptions
+    differences : dict
+        Condition or convention -> the value this run used, for each that differs from the
+        paper's conditions and the library's defaults (the seed is not counted: any seed draws
+        a valid realisation).
+    """
+
+    spec: FigureSpec
+    gyros: tuple
+    rate_dps: float | None
+    accel_ms2: float | None
+    duration_s: float
+    sweep_values: np.ndarray | None
+    options: SimOptions
+    differences: dict = field(default_factory=dict)
+
+    @property
+    def matches_paper(self) -> bool:
+        """True when the run used the paper's conditions and the library's defaults."""
+        return not self.differences
+
+    @property
+    def gyro(self) -> str:
+        if len(self.gyros) != 1:
+            raise ValueError(f"figure: {self.spec.figure} shows {len(self.gyros)} gyros")
+        return self.gyros[0]
+
+
+def figure_run(figure_name: str, options: SimOptions = SimOptions(),
+               gyros=None, rate_dps: float | None = None, accel_ms2: float | None = None,
+               duration_s: float | None = None, sweep_values=None) -> FigureRun:
+    """A figure's conditions, each None replaced by the paper's.
+
+    Parameters
+    ----------
+    figure_name : str
+    options : SimOptions
+    gyros : str or sequence of str, optional
+        Default: the figure's gyro(s).
+    rate_dps, accel_ms2, duration_s : float, optional
+    sweep_values : array_like, optional
+        The swept values of a surface (default: the paper's range).
+    """
+    spec = figure(figure_name)
+    got = {}
+    if gyros is None:
+        gyros = spec.gyros
+    gyros = (gyros,) if isinstance(gyros, str) else tuple(gyros)
+    for g in gyros:
+        if g not in GYRO_NAMES:
+            raise ValueError(f"gyros: each must be one of {', '.join(GYRO_NAMES)}, got {g!r}")
+    if gyros != spec.gyros:
+        got["gyros"] = gyros
+    values = {}
+    for name, v in (("rate_dps", rate_dps), ("accel_ms2", accel_ms2),
+                    ("duration_s", duration_s)):
+        paper_v = getattr(spec, name)
+        if v is None:
+            values[name] = paper_v
+            continue
+        if paper_v is None:
+            raise ValueError(f"{name}: {spec.figure} sweeps it; set sweep_values instead")
+        if not np.isfinite(v):
+            raise ValueError(f"{name}: must be finite, got {v!r}")
+        values[name] = float(v)
+        if float(v) != paper_v:
+            got[name] = float(v)
+    x = None
+    if spec.sweep is not None:
+        paper_x = spec.sweep_values()
+        x = paper_x if sweep_values is None else np.asarray(sweep_values, dtype=float)
+        if x.ndim != 1 or x.size == 0 or not np.all(np.isfinite(x)):
+            raise ValueError("sweep_values: must be a non-empty finite 1-D array")
+        if x.shape != paper_x.shape or not np.allclose(x, paper_x, rtol=0, atol=1e-9):
+            got["sweep_values"] = f"{x[0]:g} .. {x[-1]:g} ({x.size} values)"
+    elif sweep_values is not None:
+        raise ValueError(f"sweep_values: {spec.figure} has no swept variable")
+    diff = {k: v for k, v in options.differences().items() if k != "seed"}
+    got.update(diff)
+    return FigureRun(spec, gyros, values["rate_dps"], values["accel_ms2"],
+                     values["duration_s"], x, options, got)
+
+
+# --------------------------------------------------------------------------- one number
+
+def case_closed_form_deg(id_: str, conventions: Conventions = Conventions(),
+                         duration_s: float | None = None) -> float:
+    """Exact noise-free roll error of a published number's experiment, deg.
+
+    Parameters
+    ----------
+    duration_s : float, optional
+        Read time; default the published t_s.
+    """
+    c = _case(id_)
+    t = c.t_s if duration_s is None else duration_s
+    src = c.sources
+    src = ErrorSources(bias=src.bias, accel=src.accel, noise=False,
+                       scale_factor=src.scale_factor)
+    return float(closed_form.exact_constant_error_deg(c.gyro, c.rate_dps, c.accel_ms2, [t], src,
+                                                      conventions)[-1, 0])
+
+
+def case_noise_sigma_deg(id_: str, conventions: Conventions = Conventions(),
+                         duration_s: float | None = None,
+                         fs_hz: float = SimOptions().fs_hz) -> float:
+    """Closed-form std of the noise part of a published number's roll error, deg (0 if off)."""
+    c = _case(id_)
+    if not c.sources.noise:
+        return 0.0
+    t = c.t_s if duration_s is None else duration_s
+    return float(closed_form.noise_angle_std_deg(c.gyro, t, fs_hz, conventions,
+                                                 scale_factor=c.sources.scale_factor))
+
+
+def case_simulated_deg(id_: str, options: SimOptions = SimOptions(),
+                       duration_s: float | None = None) -> float:
+    """A published number's roll error by full simulation (one seeded run), deg."""
+    c = _case(id_)
+    t = c.t_s if duration_s is None else duration_s
+    run = simulate(c.gyro, constant_profile(c.rate_dps, t, options.fs_hz), c.accel_ms2,
+                   c.sources, options)
+    return float(run.final_roll_error_deg)
