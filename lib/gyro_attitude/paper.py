@@ -21,8 +21,8 @@ FigureSpec, figures, figure
     The conditions of each figure.
 Published, published, published_for_figure, Claim, claims
     The quoted numbers (with their rounding intervals) and qualitative claims.
-result_id
-    The id of a reproduced number.
+result_id, figure_quantity
+    The id of a reproduced number; of a figure's other quantities.
 parse_printed, printed_interval
     A printed value ("-3.98·10^-6", "-10^-3", "2") as a float, and the interval its digits allow.
 FigureRun, figure_run
@@ -48,7 +48,7 @@ from .experiment import SimOptions, constant_profile, simulate
 from .sensors import GYRO_NAMES, Conventions, ErrorSources
 
 __all__ = ["SOURCE_TAGS", "FigureSpec", "figures", "figure", "Published", "published",
-           "published_for_figure", "Claim", "claims", "result_id", "parse_printed",
+           "published_for_figure", "Claim", "claims", "result_id", "figure_quantity", "parse_printed",
            "printed_interval", "FigureRun", "figure_run", "case_closed_form_deg",
            "case_noise_sigma_deg", "case_simulated_deg", "FIGURE_KINDS", "SWEEP_UNITS"]
 
@@ -181,6 +181,17 @@ def _point_tag(sweep: str, x: float) -> str:
     return ("m" if x < 0 else "p") + mag
 
 
+def figure_quantity(figure: str, gyro: str, name: str) -> str:
+    """The id of a figure's quantity that the paper does not quote: "fig03.mems.deviation_std".
+
+    Every id, published or not, starts with figure and lower-cased gyro; result_id builds the
+    published ones.
+    """
+    if not isinstance(name, str) or not name:
+        raise ValueError(f"name: must be a non-empty identifier, got {name!r}")
+    return f"{figure}.{gyro.lower()}.{name}"
+
+
 def result_id(figure: str, gyro: str, source: str, sweep: str | None = None,
               x: float | None = None) -> str:
     """The id of a reproduced number, as published.csv spells it.
@@ -200,7 +211,7 @@ def result_id(figure: str, gyro: str, source: str, sweep: str | None = None,
     """
     if source not in SOURCE_TAGS:
         raise ValueError(f"source: must be one of {', '.join(SOURCE_TAGS)}, got {source!r}")
-    base = f"{figure}.{gyro.lower()}.{SOURCE_TAGS[source]}"
+    base = figure_quantity(figure, gyro, SOURCE_TAGS[source])
     if (sweep is None) != (x is None):
         raise ValueError("sweep, x: give both (a surface point) or neither")
     if sweep is None:
