@@ -12,7 +12,7 @@ KERNEL := gyro-attitude
 LIB := $(shell find lib/gyro_attitude -name '*.py' -o -name '*.csv' -o -name '*.json' | sort)
 
 FIG_NOTEBOOKS := $(sort $(wildcard notebooks/fig*.ipynb))
-# run after the figure notebooks: they read results/fig*.csv
+# run after the figure notebooks and the studies: it reads their results/*.csv
 LATE_NOTEBOOKS := $(filter $(wildcard notebooks/*.ipynb),notebooks/discrepancies.ipynb)
 BUDGET_NOTEBOOK := notebooks/error_budget.ipynb
 EXTRA_NOTEBOOKS := $(filter-out $(FIG_NOTEBOOKS) $(LATE_NOTEBOOKS) $(BUDGET_NOTEBOOK),$(sort $(wildcard notebooks/*.ipynb)))
@@ -20,8 +20,9 @@ EXECUTED = $(patsubst notebooks/%,results/notebooks/%,$(1))
 # the error budget runs once per Table 1 gyro in `make figures`
 BUDGET_GYROS := MEMS FOG laser
 BUDGETS := $(if $(wildcard $(BUDGET_NOTEBOOK)),$(foreach g,$(BUDGET_GYROS),results/notebooks/budget-$(g).ipynb))
+ALL_EXECUTED := $(call EXECUTED,$(EXTRA_NOTEBOOKS)) $(BUDGETS) $(call EXECUTED,$(FIG_NOTEBOOKS) $(LATE_NOTEBOOKS))
 
-.PHONY: help env test figures bench budget clean
+.PHONY: help env strip test figures bench speed budget clean
 help:  ## list the targets
 	@grep -E '^[a-zA-Z_%.-]+:.*## ' $(MAKEFILE_LIST) | sed -E 's/:.*## /\t/' | sort
 
@@ -29,30 +30,38 @@ help:  ## list the targets
 $(STAMP): environment.txt pyproject.toml
 	@echo "[env] creating $(VENV) from environment.txt"
 	@rm -rf $(VENV)
-	$(PYTHON) -m venv $(VENV)
-	$(PY) -m pip install -q --disable-pip-version-check -r environment.txt
-	$(PY) -m pip install -q --disable-pip-version-check --no-deps -e .
-	$(PY) -m ipykernel install --prefix $(VENV) --name $(KERNEL) --display-name "Python 3 ($(KERNEL))" >/dev/null
+	@$(PYTHON) -m venv $(VENV)
+	@$(PY) -m pip install -q --disable-pip-version-check -r environment.txt 2> >(grep -v '^WARNING: Location' >&2)
+	@$(PY) -m pip install -q --disable-pip-version-check --no-deps -e . 2> >(grep -v '^WARNING: Location' >&2)
+	@$(PY) -m ipykernel install --prefix $(VENV) --name $(KERNEL) --display-name "Python 3 ($(KERNEL))" >/dev/null
 	@touch $@
 
 env: $(STAMP)  ## create the project's virtual environment (.venv) from environment.txt
 
-test: $(STAMP)  ## run the test suite (creates the environment first if needed)
-	$(PY) -m pytest -q
+# The source notebooks carry no outputs: a reader who saved outputs in Jupyter keeps every edit
+# to the cells, and loses only the outputs (nbstripout writes a file only when it changes it).
+strip: $(STAMP)  ## remove outputs a reader saved in notebooks/*.ipynb (cells are kept)
+	@$(VENV)/bin/nbstripout --keep-id notebooks/*.ipynb
+
+test: strip  ## run the test suite with line coverage of lib/ (creates the environment first)
+	@$(PY) -m pytest -q --cov=gyro_attitude --cov-report=term:skip-covered
 
 bench: $(STAMP)  ## throughput and peak memory of the attitude integrator vs a scipy baseline
 	$(PY) scripts/bench.py
 
+speed: $(STAMP)  ## time `make -j2 figures` from clean against the floor of as many empty notebooks
+	@$(PY) scripts/speed.py $(words $(ALL_EXECUTED))
+
 # the slower studies first, so that -j2 packs the queue well
-figures: $(call EXECUTED,$(EXTRA_NOTEBOOKS)) $(BUDGETS) $(call EXECUTED,$(FIG_NOTEBOOKS) $(LATE_NOTEBOOKS))  ## run every notebook: figures/, results/
+figures: $(ALL_EXECUTED)  ## run every notebook: figures/, results/
 
 # One target per notebook: reruns when it, the library or the environment changed.
-results/notebooks/%.ipynb: notebooks/%.ipynb $(LIB) scripts/run_notebook.py $(STAMP)
+results/notebooks/%.ipynb: notebooks/%.ipynb $(LIB) scripts/run_notebook.py $(STAMP) | strip
 	@$(PY) scripts/run_notebook.py $< $@ --kernel $(KERNEL)
 
 $(call EXECUTED,$(LATE_NOTEBOOKS)): $(call EXECUTED,$(FIG_NOTEBOOKS) $(EXTRA_NOTEBOOKS))
 
-results/notebooks/budget-%.ipynb: $(BUDGET_NOTEBOOK) $(LIB) scripts/run_notebook.py $(STAMP)
+results/notebooks/budget-%.ipynb: $(BUDGET_NOTEBOOK) $(LIB) scripts/run_notebook.py $(STAMP) | strip
 	@$(PY) scripts/run_notebook.py $< $@ --kernel $(KERNEL) -p gyro $* \
 	  -p figure_path ../figures/budget-$* -p results_path ../results/budget-$*.csv
 

@@ -5,7 +5,9 @@
 
 The notebook runs with notebooks/ as its working directory. The executed copy is written to a
 temporary file and renamed only on success, so a failed run leaves nothing that looks finished;
-the exit status is non-zero and the last line names the notebook and the error. Removed before
+the exit status is non-zero and the last line names the notebook and the error. The console shows
+one line per notebook ("[done] ... in N s") and the errors, nothing else: the kernel talks to
+papermill over IPC sockets (so ipykernel has no unencrypted-TCP warning to print). Removed before
 writing: papermill's timings, paths and environment, nbclient's per-cell timestamps, and
 anything else that changes from run to run, so that re-running leaves `git status` empty.
 """
@@ -18,6 +20,7 @@ from pathlib import Path
 
 import nbformat
 import papermill as pm
+from traitlets.config import Config
 
 
 def scrub(nb):
@@ -50,11 +53,12 @@ def main(argv=None):
     os.environ.setdefault("PYTHONHASHSEED", "0")
     os.environ["MPLBACKEND"] = "Agg"
     t0 = time.perf_counter()
-    print(f"[start] {src} -> {dst}", flush=True)
+    config = Config()
+    config.KernelManager.transport = "ipc"
     try:
         nb = pm.execute_notebook(str(src), str(tmp), parameters=params, kernel_name=args.kernel,
                                  cwd=str(src.parent), progress_bar=False, log_output=False,
-                                 request_save_on_cell_execute=False)
+                                 request_save_on_cell_execute=False, config=config)
         nbformat.write(scrub(nb), str(tmp))
         os.replace(tmp, dst)
     except Exception as e:  # noqa: BLE001 - report any failure with the notebook's name
