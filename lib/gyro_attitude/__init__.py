@@ -3,18 +3,31 @@ Errors on the Attitude Calculus".
 
 Modules
 -------
-units        unit conversions and constants (DEG, G0, ...)
-sensors      the gyro error model, Eq. 1, and Table 1 (data/table1.csv)
-attitude     Savage's quaternion attitude algorithm, Eqs. 7-29
-experiment   the error experiment of Fig. 4 and the rate profiles that drive it
-closed_form  analytic twins of the simulated errors
+The model:
+units         unit conversions and constants (DEG, G0, ...)
+sensors       the gyro error model, Eq. 1, and Table 1 (data/table1.csv)
+datasheet     gyro datasheets in printed units (pint), for gyros beyond Table 1
+attitude      Savage's quaternion attitude algorithm, Eqs. 7-29
+experiment    the error experiment of Fig. 4, its rate profiles, and SimOptions
+closed_form   analytic twins of the simulated errors
+The paper:
+paper         each figure's conditions and each quoted number, as data (data/*.csv)
+reproduction  the experiment behind each figure
+comparison    the published numbers against the reproduced ones, and their explanation
+Beyond the paper:
+statistics, allan, three_axes, sensitivity, budget
+Presentation (plots, tables, prose): the subpackage report.
+
+docs/equations.md (in the repository) lists each equation as implemented and every extraction
+typo fixed on the way.
 """
 
 from . import attitude, closed_form, experiment, sensors, units
-from .experiment import simulate
+from .experiment import SimOptions, simulate
 from .sensors import Conventions, ErrorSources, GyroSpec, get_gyro, load_spec, load_table1
 
-__version__ = "0.1.0"
+__version__ = "0.2.0"
 
 __all__ = ["attitude", "closed_form", "experiment", "sensors", "units", "simulate",
-           "Conventions", "ErrorSources", "GyroSpec", "get_gyro", "load_spec", "load_table1"]
+           "SimOptions", "Conventions", "ErrorSources", "GyroSpec", "get_gyro", "load_spec",
+           "load_table1"]
