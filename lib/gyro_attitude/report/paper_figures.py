@@ -49,7 +49,7 @@ def _fmt_value(v) -> str:
     if isinstance(v, float):
         return f"{v:g}"
     if isinstance(v, tuple):
-        return "(" + ", ".join(str(a) for a in v) + ")"
+        return repr(tuple(str(a) if isinstance(a, str) else a for a in v))
     return str(v)
 
 
@@ -75,6 +75,8 @@ def result_rows(result) -> list[dict]:
     largest distance from the closed form. Fig. 3: per gyro the mean output and the mean and std
     of output - input. Every row carries conditions_label(run).
     """
+    if not isinstance(result, (ModelOutputResult, BreakdownResult, SurfaceResult)):
+        raise ValueError(f"result: not a figure result, got {type(result).__name__}")
     run = result.run
     fig, cond = run.spec.figure, conditions_label(run)
     rows = []

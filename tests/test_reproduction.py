@@ -1,0 +1,217 @@
+"""Tests of gyro_attitude.reproduction and gyro_attitude.report.paper_figures: the figure runs,
+the rows they write (ids, swept points, off-paper marking), the published marks on the plots and
+the numbers in the text, against values worked out by hand.
+
+The explanation of the paper's numbers is replaced here by a known one (time scale 0.5, errors on
+the roll gyro only), so that the explained curves have hand-computable values too.
+"""
+
+from dataclasses import dataclass
+
+import matplotlib
+import numpy as np
+import pytest
+from numpy.testing import assert_allclose
+
+matplotlib.use("Agg")
+
+from gyro_attitude import closed_form, comparison, paper, reproduction  # noqa: E402
+from gyro_attitude.experiment import SimOptions  # noqa: E402
+from gyro_attitude.report import paper_figures as show  # noqa: E402
+from gyro_attitude.sensors import Conventions, ErrorSources  # noqa: E402
+
+ROLL_ONLY = Conventions(disturbed_axes=(0,))
+G = 9.80665
+
+
+@dataclass(frozen=True)
+class _Hyp:
+    name: str
+    conventions: Conventions
+
+
+@dataclass(frozen=True)
+class _KnownExplanation:
+    """Errors as at face value on the roll gyro only, read at 0.5 x t."""
+
+    hypothesis: _Hyp = _Hyp("known", ROLL_ONLY)
+    time_scale: float = 0.5
+
+    def error_deg(self, gyro, rate_dps, accel_ms2, t_s, sources):
+        src = ErrorSources(bias=sources.bias, accel=sources.accel, noise=False,
+                           scale_factor=sources.scale_factor)
+        t = np.asarray(t_s, dtype=float) * self.time_scale
+        return closed_form.exact_constant_error_deg(gyro, rate_dps, accel_ms2, t, src,
+                                                    ROLL_ONLY)[..., 0]
+
+    def noise_sigma_deg(self, gyro, t_s, fs_hz, sources):
+        return closed_form.noise_angle_std_deg(gyro, np.asarray(t_s) * self.time_scale, fs_hz,
+                                               ROLL_ONLY, scale_factor=sources.scale_factor)
+
+
+@pytest.fixture(autouse=True)
+def known_explanation(monkeypatch):
+    monkeypatch.setattr(comparison, "explanation", lambda: _KnownExplanation())
+
+
+def _rows(result):
+    return {r["quantity"]: r for r in show.result_rows(result)}
+
+
+# --------------------------------------------------------------------------- surfaces
+
+def test_small_fig14_run_rows_are_the_closed_form_at_each_point():
+    # scale factor alone, roll gyro only, 1 s: error = -omega dK/K t = -omega x 0.01 x 1 s
+    run = paper.figure_run("fig14", SimOptions(conventions=ROLL_ONLY), duration_s=1.0,
+                           sweep_values=[-50.0, 0.0, 50.0])
+    res = reproduction.run_figure(run)
+    rows = _rows(res)
+    assert_allclose(rows["fig14.mems.scale.m50"]["value"], 0.5, rtol=1e-9)
+    assert_allclose(rows["fig14.mems.scale.p50"]["value"], -0.5, rtol=1e-9)
+    assert_allclose(res.final_at(0.0), 0.0, atol=1e-15)
+    # explained: the same at 0.5 s
+    assert_allclose(res.explained_final_deg, [0.25, 0.0, -0.25], rtol=1e-9, atol=1e-15)
+    assert res.noise_sigma_final_deg == 0.0
+    # largest |final| and where, and the distance to the closed form
+    assert_allclose(rows["fig14.mems.max_abs_final"]["value"], 0.5, rtol=1e-9)
+    assert rows["fig14.mems.argmax_abs_final"]["unit"] == "deg/s"
+    assert abs(rows["fig14.mems.argmax_abs_final"]["value"]) == 50.0
+    assert rows["fig14.mems.max_abs_minus_closed_form"]["value"] < 1e-9
+    # the run is off the paper's conditions, and every row says what differed
+    cond = {r["conditions"] for r in rows.values()}
+    assert cond == {"off-paper: duration_s = 1; sweep_values = -50 .. 50 (3 values); "
+                    "disturbed_axes = (0,)"}
+
+
+def test_small_fig11_run_minus_50_row_is_the_closed_form_at_minus_50():
+    # all errors on the roll gyro, 1 s, at -50 deg/s: -((-50 + B + S a)(1 + dK/K) + 50) x 1 s
+    # with B = 1 deg/s, S a = 0.02 x 10 / g deg/s, dK/K = 0.01; noise: N sqrt(1 s) (1 + dK/K)
+    run = paper.figure_run("fig11", SimOptions(seed=11, conventions=ROLL_ONLY), duration_s=1.0,
+                           sweep_values=[-50.0, 50.0])
+    res = reproduction.run_figure(run)
+    rows = _rows(res)
+    m50 = -((-50 + 1 + 0.2 / G) * 1.01 + 50)
+    p50 = -((50 + 1 + 0.2 / G) * 1.01 - 50)
+    assert_allclose(res.closed_form_final_deg, [m50, p50], rtol=1e-9)
+    sigma = 0.0035 * 1.01
+    assert_allclose(res.noise_sigma_final_deg, sigma, rtol=1e-12)
+    # one noise realisation: within 5 sigma of the closed form (false alarm 6e-7)
+    assert abs(rows["fig11.mems.total.m50"]["value"] - m50) < 5 * sigma
+    assert abs(rows["fig11.mems.total.p50"]["value"] - p50) < 5 * sigma
+    assert rows["fig11.mems.total.m50"]["value"] > rows["fig11.mems.total.p50"]["value"]
+
+
+def test_surface_rows_skip_published_points_that_were_not_swept():
+    run = paper.figure_run("fig17", duration_s=1.0, sweep_values=[0.0, 25.0])
+    rows = _rows(reproduction.run_figure(run))
+    assert "fig17.mems.accel.a50" not in rows and "fig17.mems.max_abs_final" in rows
+    assert rows["fig17.mems.argmax_abs_final"]["unit"] == "m/s^2"
+
+
+# --------------------------------------------------------------------------- breakdowns
+
+def test_breakdown_rows_by_hand():
+    run = paper.figure_run("fig05", SimOptions(seed=5, conventions=ROLL_ONLY), duration_s=1.0)
+    res = reproduction.run_figure(run)
+    rows = _rows(res)
+    assert list(res.runs) == ["bias", "accel", "noise", "all"]
+    assert_allclose(rows["fig05.mems.bias"]["value"], -1.0, rtol=1e-9)           # B t
+    assert_allclose(rows["fig05.mems.accel"]["value"], -0.2 / G, rtol=1e-9)     # S a t
+    assert_allclose(rows["fig05.mems.noise.sigma_closed_form"]["value"], 0.0035, rtol=1e-12)
+    # the "all" panel has the scale factor on too: (1 + dK/K) times the noise
+    assert_allclose(rows["fig05.mems.total.sigma_closed_form"]["value"], 0.0035 * 1.01,
+                    rtol=1e-12)
+    assert "fig05.mems.bias.sigma_closed_form" not in rows
+    assert all(r["unit"] == "deg" for r in rows.values())
+    # explained: the known explanation reads the same closed forms at 0.5 t
+    assert_allclose(res.explained_deg["bias"][-1], -0.5, rtol=1e-9)
+    assert_allclose(res.explained_sigma_deg["noise"][-1], 0.0035 * np.sqrt(0.5), rtol=1e-12)
+    assert set(res.noise_sigma_deg) == {"noise", "all"}
+
+
+def test_breakdown_on_paper_rows_use_the_papers_ids_and_conditions():
+    run = paper.figure_run("fig08", SimOptions(seed=8))
+    res = reproduction.run_figure(run)
+    rows = _rows(res)
+    assert {r["conditions"] for r in rows.values()} == {show.CONDITIONS_PAPER}
+    # fig08 at face value, all three axes disturbed: the scale-factor error alone is
+    # -10 deg/s x 1 % x 10 s = -1 deg (rotation about the roll axis only: no coupling)
+    assert_allclose(rows["fig08.mems.scale"]["value"], -1.0, rtol=1e-9)
+    assert set(rows) >= {"fig08.mems.bias", "fig08.mems.accel", "fig08.mems.noise",
+                         "fig08.mems.scale", "fig08.mems.total"}
+
+
+def _published_marks(fig):
+    out = []
+    for ax in fig.axes:
+        for line in ax.get_lines():
+            if line.get_marker() == "*":
+                out.append((ax.get_title(loc="left"), float(line.get_xdata()[0]),
+                            float(line.get_ydata()[0])))
+    return out
+
+
+def test_published_marks_sit_on_their_panel_and_time_and_only_on_paper():
+    res = reproduction.run_figure(paper.figure_run("fig05", SimOptions(seed=5)))
+    marks = _published_marks(show.plot(res))
+    assert sorted(marks) == sorted([(show.SOURCE_LABELS["bias"], 10.0, -2.018),
+                                    (show.SOURCE_LABELS["accel"], 10.0, -0.0168)])
+    off = reproduction.run_figure(paper.figure_run("fig05", duration_s=0.5))
+    assert _published_marks(show.plot(off)) == []
+
+
+def test_surface_marks_sit_at_their_swept_values():
+    run = paper.figure_run("fig16", duration_s=10.0, sweep_values=np.arange(-50.0, 51.0, 25.0))
+    assert not run.matches_paper          # a coarser sweep than the paper's
+    run = paper.figure_run("fig16")
+    res = reproduction.run_figure(run)
+    marks = [(x, y) for _, x, y in _published_marks(show.plot(res))]
+    assert sorted(marks) == [(-50.0, 0.001039), (50.0, -0.001039)]
+
+
+# --------------------------------------------------------------------------- Fig. 3 and text
+
+def test_model_output_rows_and_text():
+    run = paper.figure_run("fig03", SimOptions(seed=3), duration_s=1.0)
+    res = reproduction.run_figure(run)
+    rows = _rows(res)
+    # MEMS output - input: (10 + B + S a)(1 + dK/K) - 10 on average; B = 1, S a = 0.2/g
+    assert_allclose(rows["fig03.mems.deviation_mean"]["value"], (11 + 0.2 / G) * 1.01 - 10,
+                    atol=5 * 0.0035 * np.sqrt(1000) * 1.01 / np.sqrt(1000))
+    # the per-sample noise std N sqrt(fs) (1 + dK/K), within chi^2 bounds (1000 samples)
+    assert_allclose(rows["fig03.mems.deviation_std"]["value"], 0.0035 * np.sqrt(1000) * 1.01,
+                    rtol=0.1)
+    assert rows["fig03.fog.deviation_std"]["unit"] == "deg/s"
+    text = show.what_we_see(res).data
+    ratio = rows["fig03.fog.deviation_std"]["value"] / rows["fig03.mems.deviation_std"]["value"]
+    assert f"FOG/MEMS = {ratio:.3g}" in text and "FOG is **more** noisy" in text
+
+
+def test_what_we_see_states_the_published_comparison_from_the_numbers():
+    res = reproduction.run_figure(paper.figure_run("fig08", SimOptions(seed=8)))
+    text = show.what_we_see(res).data
+    # face value -1 deg; the paper -0.4; explained (known explanation): -0.5 deg, outside
+    # the printed interval [-0.45, -0.35]
+    assert "`fig08.mems.scale`: reproduced **-1 deg**" in text
+    assert "paper / reproduced = 0.4" in text
+    assert "under known -0.5 deg, outside the interval [-0.45, -0.35]" in text
+    off = reproduction.run_figure(paper.figure_run("fig08", duration_s=0.5))
+    assert "no published number applies" in show.what_we_see(off).data
+    assert "`fig08.mems.scale`" not in show.what_we_see(off).data
+
+
+def test_run_and_paper_text():
+    run = paper.figure_run("fig05", SimOptions(fs_hz=200.0), duration_s=2.0)
+    text = show.run_text(run).data
+    assert "duration 2 s" in text and "fs = 200 Hz" in text
+    assert "Off the paper's conditions** (duration_s = 2; fs_hz = 200)" in text
+    assert "These are the paper's conditions" in show.run_text(paper.figure_run("fig05")).data
+    ptext = show.paper_text("fig11").data
+    assert "-0.2178" in ptext and "`sweep_step`" in ptext and "-0.21785" in ptext
+
+
+def test_bad_result_type():
+    with pytest.raises(ValueError, match="not a figure result"):
+        show.result_rows(object())
+    with pytest.raises(ValueError, match="not a figure result"):
+        show.plot(object())
