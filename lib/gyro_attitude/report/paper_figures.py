@@ -201,7 +201,7 @@ def _plot_breakdown(result: BreakdownResult):
         ax.set_title(SOURCE_LABELS.get(key, key), loc="left")
         ax.set_xlabel("time [s]")
         ax.set_ylabel("roll error [deg]")
-        ax.legend(loc="best", fontsize=6.5)
+        ax.legend(loc="best", fontsize=6.5, markerscale=0.6)
     fig.suptitle(_title(run))
     fig.tight_layout()
     return fig
@@ -246,7 +246,7 @@ def _plot_surface(result: SurfaceResult):
     ax.set_xlabel(x_label)
     ax.set_ylabel(f"roll error at t = {t[-1]:g} s [deg]")
     ax.set_title("final-time slice", loc="left")
-    ax.legend(loc="best", fontsize=7)
+    ax.legend(loc="best", fontsize=7, markerscale=0.6)
     fig.suptitle(_title(run))
     fig.tight_layout()
     return fig
