@@ -1,13 +1,17 @@
-"""Tests of gyro_attitude.closed_form, against hand values, scipy Rotation and simulate()."""
+"""Tests of gyro_attitude.closed_form, against hand values, scipy Rotation, simulate() and
+seeded Monte Carlo runs of the gyro model."""
+
+import dataclasses
 
 import numpy as np
 import pytest
 from numpy.testing import assert_allclose
+from scipy import stats
 from scipy.spatial.transform import Rotation
 
-from gyro_attitude import closed_form
-from gyro_attitude.experiment import constant_profile, simulate
-from gyro_attitude.sensors import Conventions, ErrorSources
+from gyro_attitude import closed_form, sensors
+from gyro_attitude.experiment import SimOptions, constant_profile, simulate
+from gyro_attitude.sensors import Conventions, ErrorSources, measure
 
 DEG = np.pi / 180
 G0 = 9.80665
@@ -105,7 +109,7 @@ def test_simulate_matches_exact_closed_form(gyro, rate, source):
 def test_simulate_matches_closed_form_any_minor_steps(minor_steps):
     prof = constant_profile([20.0, -10.0, 5.0], 2.0)
     run = simulate("MEMS", prof, 10.0, sources=ErrorSources(noise=False),
-                   minor_steps=minor_steps)
+                   options=SimOptions(minor_steps=minor_steps))
     exp = closed_form.exact_constant_error_deg("MEMS", [20.0, -10.0, 5.0], 10.0, run.t_s,
                                                ErrorSources(noise=False))
     assert_allclose(run.error_deg, exp, rtol=0, atol=1e-10)      # 2000 updates at most
@@ -119,7 +123,8 @@ def test_single_axis_equals_first_order(gyro, rate, source):
     # the roll error is exactly -(w_meas - w) t; rounding only (atol as above)
     sources = ErrorSources(noise=False) if source == "deterministic" else ErrorSources.only(source)
     conv = Conventions(disturbed_axes=(0,))
-    run = simulate(gyro, constant_profile(rate, 10.0), 10.0, sources=sources, conventions=conv)
+    run = simulate(gyro, constant_profile(rate, 10.0), 10.0, sources=sources,
+                   options=SimOptions(conventions=conv))
     fo = closed_form.first_order_error_deg(gyro, rate, 10.0, run.t_s, sources, conv)
     assert_allclose(run.error_deg[:, 0], fo, rtol=0, atol=1e-10)
     assert np.all(run.error_deg[:, 1:] == 0)
@@ -186,3 +191,175 @@ def test_closed_form_unknown_gyro():
         closed_form.bias_error_deg("ring laser", T)
     with pytest.raises(ValueError, match="unknown gyro"):
         closed_form.exact_constant_error_deg("ring laser", 0.0, 0.0, T)
+
+
+# --------------------------------------------------------------------------- terms beyond Eq. 1
+
+
+def _with(name="FOG", **fields):
+    return dataclasses.replace(sensors.get_gyro(name), **fields)
+
+
+def _chi2_std_bounds(n, p=1e-6):
+    # two-sided (1 - p) interval of sample std / true std for n independent normal values:
+    # (n - 1) s^2 / sigma^2 ~ chi^2(n - 1). With the seeds fixed the tests are deterministic;
+    # p is the chance that a correct model would fail one check for a fresh seed.
+    lo, hi = stats.chi2.ppf([p / 2, 1 - p / 2], n - 1) / (n - 1)
+    return np.sqrt(lo), np.sqrt(hi)
+
+
+def _angle_deg(out, fs, n):
+    """Integrated angle of measured rates (rad/s) after each n in ``n`` samples, deg."""
+    return np.cumsum(out, axis=-2)[..., np.asarray(n) - 1, :] / fs / DEG
+
+
+def test_rate_random_walk_closed_form_by_hand():
+    # tactical_fog: K = 0.02 (deg/h)/sqrt(h) = 0.02 / 216000 deg/s^1.5; after an hour
+    # K t^1.5 / sqrt(3) = 0.02 / sqrt(3) deg
+    assert_allclose(closed_form.rate_random_walk_angle_std_deg("tactical_fog", 3600.0),
+                    0.02 / np.sqrt(3), rtol=1e-14)
+    spec = _with(rate_random_walk_dps_per_rts=0.5)
+    t = np.array([0.0, 0.004, 0.1, 2.0])
+    assert_allclose(closed_form.rate_random_walk_angle_std_deg(spec, t),
+                    0.5 * t ** 1.5 / np.sqrt(3), rtol=1e-14)
+    # the model's sum: K dt^1.5 sqrt(n^3/3 + n/6); n = 1: K dt^1.5 / sqrt(2) (one mid-sample)
+    assert_allclose(closed_form.rate_random_walk_angle_std_deg(spec, 1e-3, 1000.0),
+                    0.5 * 1e-3 ** 1.5 / np.sqrt(2), rtol=1e-14)
+    for n in (4, 10, 100, 10_000):
+        d = closed_form.rate_random_walk_angle_std_deg(spec, n / 1000.0, 1000.0)
+        c = closed_form.rate_random_walk_angle_std_deg(spec, n / 1000.0)
+        # sqrt(1 + 1/(2 n^2)) - 1 = 1/(4 n^2) - ...: the continuous form is within 1/(4 n^2)
+        assert_allclose(d / c - 1, np.sqrt(1 + 0.5 / n ** 2) - 1, rtol=1e-6)
+        assert 0 < d / c - 1 <= 0.25 / n ** 2
+    # the scale factor multiplies it; Table 1 gyros have none
+    assert_allclose(closed_form.rate_random_walk_angle_std_deg(spec, 2.0, scale_factor=True),
+                    0.5 * 2 ** 1.5 / np.sqrt(3) * (1 + 2e-4), rtol=1e-14)
+    assert np.all(closed_form.rate_random_walk_angle_std_deg("MEMS", t, 1000.0) == 0)
+
+
+def test_rate_random_walk_monte_carlo():
+    # 2000 runs x 3 axes of 1 s at 1 kHz: the integrated angle's std against the discrete sum
+    fs, k_dps = 1000.0, 0.5
+    spec = _with(rate_random_walk_dps_per_rts=k_dps)
+    out = measure(spec, np.zeros((2000, 1000, 3)), 0.0, fs,
+                  ErrorSources.only("rate_random_walk"), rng=31)
+    n = np.array([1, 4, 100, 1000])
+    angles = _angle_deg(out, fs, n)                              # (2000, 4, 3)
+    expected = closed_form.rate_random_walk_angle_std_deg(spec, n / fs, fs)
+    lo, hi = _chi2_std_bounds(angles[:, 0].size)                 # 6000 values: about +-6 %
+    for i in range(n.size):
+        assert lo < angles[:, i].std(ddof=1) / expected[i] < hi
+        assert abs(angles[:, i].mean()) < 5 * expected[i] / np.sqrt(angles[:, i].size)
+
+
+def test_rate_random_walk_through_the_attitude_algorithm():
+    # only the roll gyro disturbed, zero true rate: every attitude is a rotation about x and the
+    # roll error is minus the integrated angle, so its std is the closed form's
+    fs, k_dps = 1000.0, 0.5
+    spec = _with(rate_random_walk_dps_per_rts=k_dps)
+    opts = SimOptions(conventions=Conventions(disturbed_axes=(0,)), seed=32)
+    run = simulate(spec, np.zeros((2000, 1000, 3)), 0.0, ErrorSources.only("rate_random_walk"),
+                   opts)
+    lo, hi = _chi2_std_bounds(2000)
+    for idx in (25, 250):                                        # t = 0.1 s, 1 s
+        expected = closed_form.rate_random_walk_angle_std_deg(spec, run.t_s[idx], fs)
+        assert lo < run.error_deg[:, idx, 0].std(ddof=1) / expected < hi
+    assert np.all(run.error_deg[..., 1:] == 0)
+
+
+def test_bias_instability_closed_form_limits():
+    # t << every correlation time: the Gauss-Markov sum is a random constant, std
+    # sqrt(sum sigma_j^2) t; t >> every one: a white noise, variance sum 2 sigma_j^2 T_j t
+    spec = _with(bias_instability_dps=0.01)
+    corr, sig = sensors.flicker_gm_terms(spec)
+    sig_deg = sig / DEG
+    t = 1e-4                                                     # T_min / 1000
+    assert_allclose(closed_form.bias_instability_angle_std_deg(spec, t),
+                    np.sqrt(np.sum(sig_deg ** 2)) * t, rtol=1e-3)  # first correction t / (6 T)
+    t = 1e7                                                      # T_max x 1e4
+    assert_allclose(closed_form.bias_instability_angle_std_deg(spec, t),
+                    np.sqrt(np.sum(2 * sig_deg ** 2 * corr * t)), rtol=1e-4)  # 1 - T / t
+    # the model's sum at 1 kHz: 100 samples or more per correlation time, close to continuous
+    tt = np.array([0.01, 1.0, 100.0, 3600.0])
+    assert_allclose(closed_form.bias_instability_angle_std_deg(spec, tt, 1000.0),
+                    closed_form.bias_instability_angle_std_deg(spec, tt), rtol=1e-3)
+    assert_allclose(closed_form.bias_instability_angle_std_deg(spec, 0.0, 1000.0), 0.0, atol=0)
+    assert_allclose(closed_form.bias_instability_angle_std_deg(spec, 1.0, scale_factor=True),
+                    closed_form.bias_instability_angle_std_deg(spec, 1.0) * (1 + 2e-4),
+                    rtol=1e-14)
+    assert np.all(closed_form.bias_instability_angle_std_deg("FOG", tt, 1000.0) == 0)
+
+
+def test_bias_instability_monte_carlo():
+    # correlation times 0.1 ms .. 0.1 s at 1 kHz: from a tenth of a sample, where the discrete
+    # sum is far from the continuous integral, to 100 samples; 2000 runs x 3 axes
+    fs = 1000.0
+    conv = Conventions(flicker_tau_range_s=(0.001, 0.1))
+    spec = _with(bias_instability_dps=0.5)
+    out = measure(spec, np.zeros((2000, 1000, 3)), 0.0, fs,
+                  ErrorSources.only("bias_instability"), conv, rng=33)
+    n = np.array([1, 10, 100, 1000])
+    angles = _angle_deg(out, fs, n)
+    expected = closed_form.bias_instability_angle_std_deg(spec, n / fs, fs, conv)
+    lo, hi = _chi2_std_bounds(angles[:, 0].size)
+    for i in range(n.size):
+        assert lo < angles[:, i].std(ddof=1) / expected[i] < hi
+        assert abs(angles[:, i].mean()) < 5 * expected[i] / np.sqrt(angles[:, i].size)
+    # and the discrete form is needed here: after one sample the continuous one is 15 % low,
+    # outside the +-6 % the Monte Carlo resolves
+    cont = closed_form.bias_instability_angle_std_deg(spec, n / fs, None, conv)
+    assert cont[0] / expected[0] - 1 < -0.1
+
+
+def test_total_noise_std_combines_the_random_terms():
+    spec = _with(bias_instability_dps=0.01, rate_random_walk_dps_per_rts=1e-3)
+    t = np.array([0.0, 0.5, 10.0, 300.0])
+    white = closed_form.noise_angle_std_deg(spec, t, 1000.0)
+    rrw = closed_form.rate_random_walk_angle_std_deg(spec, t, 1000.0)
+    bi = closed_form.bias_instability_angle_std_deg(spec, t, 1000.0)
+    assert_allclose(white, 0.0084 * np.sqrt(t), rtol=1e-14)      # unchanged without sources
+    cases = {ErrorSources(): np.sqrt(white ** 2 + rrw ** 2 + bi ** 2) * (1 + 2e-4),
+             ErrorSources(scale_factor=False): np.sqrt(white ** 2 + rrw ** 2 + bi ** 2),
+             ErrorSources.only("noise"): white,
+             ErrorSources.only("rate_random_walk"): rrw,
+             ErrorSources.only("bias_instability", "noise"): np.sqrt(white ** 2 + bi ** 2),
+             ErrorSources.only("bias", "accel"): 0 * t}
+    for sources, expected in cases.items():
+        assert_allclose(closed_form.noise_angle_std_deg(spec, t, 1000.0, sources=sources),
+                        expected, rtol=1e-14, atol=0)
+    assert_allclose(closed_form.noise_angle_std_deg(spec, t, 1000.0, scale_factor=True,
+                                                    sources=ErrorSources.only("noise")),
+                    white * (1 + 2e-4), rtol=1e-14)
+    # Table 1 gyros: the same as the white noise alone
+    assert_allclose(closed_form.noise_angle_std_deg("MEMS", t, 1000.0, sources=ErrorSources(
+        scale_factor=False)), closed_form.noise_angle_std_deg("MEMS", t, 1000.0), rtol=1e-15)
+
+
+def test_adev_of_the_new_terms():
+    spec = _with(bias_instability_dps=0.01, rate_random_walk_dps_per_rts=1e-3)
+    tau = np.array([0.3, 3.0, 30.0])
+    assert_allclose(closed_form.rate_random_walk_adev_dps(spec, tau), 1e-3 * np.sqrt(tau / 3),
+                    rtol=1e-15)
+    floor = sensors.FLICKER_ADEV_FACTOR * 0.01
+    adev = closed_form.bias_instability_adev_dps(spec, np.geomspace(1, 1000, 31))
+    assert np.all(np.abs(adev / floor - 1) <= sensors.flicker_adev_ripple() * (1 + 1e-4))
+    wide = Conventions(flicker_tau_range_s=(0.01, 1e4))
+    assert np.abs(closed_form.bias_instability_adev_dps(spec, 0.05, wide) / floor - 1) \
+        <= sensors.flicker_adev_ripple(wide) * (1 + 1e-4)
+
+
+@pytest.mark.parametrize("call, match", [
+    (lambda: closed_form.rate_random_walk_angle_std_deg("FOG", -1.0), "t_s"),
+    (lambda: closed_form.bias_instability_angle_std_deg("FOG", [np.nan]), "t_s"),
+    (lambda: closed_form.rate_random_walk_angle_std_deg("FOG", 1.0, 0.0), "fs_hz"),
+    (lambda: closed_form.bias_instability_angle_std_deg(_with(bias_instability_dps=1.0), 1.0,
+                                                        -5.0), "fs_hz"),
+    (lambda: closed_form.noise_angle_std_deg("FOG", 1.0, 1000.0, sources="all"), "sources"),
+    (lambda: closed_form.noise_angle_std_deg("FOG", 1.0, np.inf, sources=ErrorSources()),
+     "fs_hz"),
+    (lambda: closed_form.rate_random_walk_adev_dps("FOG", 0.0), "tau_s"),
+    (lambda: closed_form.bias_instability_adev_dps("FOG", [-1.0]), "tau_s"),
+])
+def test_new_closed_forms_bad_input(call, match):
+    with pytest.raises(ValueError, match=match):
+        call()

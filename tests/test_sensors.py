@@ -53,7 +53,9 @@ def test_gyrospec_is_immutable():
 
 def test_spec_from_dict_and_as_dict_round_trip():
     spec = spec_from_dict(MEMS_FIELDS)
-    assert spec.as_dict() == MEMS_FIELDS
+    # the optional fields beyond Table 1 default to 0
+    assert spec.as_dict() == {**MEMS_FIELDS, "bias_dps": 0.0, "bias_instability_dps": 0.0,
+                              "rate_random_walk_dps_per_rts": 0.0}
     assert spec_from_dict(spec.as_dict()) == spec
     # strings (as read from CSV) become floats
     spec2 = spec_from_dict({k: (str(v) if k != "name" else v) for k, v in MEMS_FIELDS.items()})
@@ -82,10 +84,49 @@ def test_spec_non_numeric_or_non_finite(field, value):
         spec_from_dict({**MEMS_FIELDS, field: value})
 
 
-@pytest.mark.parametrize("field", ["range_dps", "bandwidth_Hz", "scale_factor_mV_per_dps"])
+@pytest.mark.parametrize("field", ["range_dps", "bandwidth_Hz"])
 def test_spec_zero_where_positive_needed(field):
     with pytest.raises(ValueError, match=f"{field}: must be > 0"):
         spec_from_dict({**MEMS_FIELDS, field: 0.0})
+
+
+def test_spec_scale_factor_may_be_unstated():
+    # 0 = not stated (a digital-output gyro): Eq. 1 uses only dK/K
+    assert spec_from_dict({**MEMS_FIELDS, "scale_factor_mV_per_dps": 0.0}) \
+        .scale_factor_mV_per_dps == 0.0
+
+
+def test_spec_optional_fields():
+    spec = spec_from_dict({**MEMS_FIELDS, "bias_instability_dps": "1e-3",
+                           "rate_random_walk_dps_per_rts": 2e-5})
+    assert spec.bias_instability_dps == 1e-3 and spec.rate_random_walk_dps_per_rts == 2e-5
+    assert_allclose(sensors.bias_instability_rps(spec), 1e-3 * DEG, rtol=U)
+    assert_allclose(sensors.rate_random_walk_rps_per_rts(spec), 2e-5 * DEG, rtol=U)
+    # an absolute bias beside bias_pct_span = 0: B = bias_dps whatever the span convention
+    spec = spec_from_dict({**MEMS_FIELDS, "bias_pct_span": 0.0, "bias_dps": 0.25})
+    for conv in (Conventions(), Conventions(span="range")):
+        assert_allclose(sensors.bias_rps(spec, conv), 0.25 * DEG, rtol=U)
+    assert_allclose(sensors.bias_rps(spec, Conventions(bias_fraction=-0.5)), -0.125 * DEG,
+                    rtol=U)
+
+
+@pytest.mark.parametrize("changes, match", [
+    ({"bias_dps": 0.25}, "bias_dps: give the bias either"),               # both non-zero
+    ({"bias_instability_dps": -1.0}, "bias_instability_dps: must be finite and >= 0"),
+    ({"rate_random_walk_dps_per_rts": np.nan}, "rate_random_walk_dps_per_rts: must be finite"),
+    ({"rate_random_walk_dps_per_rts": "x"}, "rate_random_walk_dps_per_rts: must be a number"),
+    ({"bias_instability_dph": 1.0}, "bias_instability_dph: wrong unit for 'bias_instability'"),
+    ({"rate_random_walk_dph_per_rth": 1.0}, "wrong unit for 'rate_random_walk'"),
+])
+def test_spec_optional_fields_bad(changes, match):
+    with pytest.raises(ValueError, match=match):
+        spec_from_dict({**MEMS_FIELDS, **changes})
+
+
+def test_spec_absolute_bias_alone_is_a_unit_slip():
+    d = {k: v for k, v in MEMS_FIELDS.items() if k != "bias_pct_span"}
+    with pytest.raises(ValueError, match="bias_dps: wrong unit for 'bias'.*bias_pct_span"):
+        spec_from_dict({**d, "bias_dps": 1.0})
 
 
 @pytest.mark.parametrize("bad, good", [
@@ -383,6 +424,12 @@ def test_measure_bad_accel(accel):
     (dict(g_ms2="9.8"), "g_ms2"),
     (dict(disturbed_axes=()), "disturbed_axes"), (dict(disturbed_axes=(0, 0)), "disturbed_axes"),
     (dict(disturbed_axes=(3,)), "disturbed_axes"), (dict(disturbed_axes=1), "disturbed_axes"),
+    (dict(flicker_tau_range_s=(1.0,)), "flicker_tau_range_s"),
+    (dict(flicker_tau_range_s=(1.0, 5.0)), "flicker_tau_range_s"),       # under a decade
+    (dict(flicker_tau_range_s=(0.0, 100.0)), "flicker_tau_range_s"),
+    (dict(flicker_tau_range_s=(1.0, np.inf)), "flicker_tau_range_s"),
+    (dict(flicker_tau_range_s=("1", "100")), "flicker_tau_range_s"),
+    (dict(flicker_tau_range_s=10.0), "flicker_tau_range_s"),
 ])
 def test_bad_conventions(kwargs, field):
     with pytest.raises(ValueError, match=field):
@@ -392,9 +439,191 @@ def test_bad_conventions(kwargs, field):
 
 
 def test_error_sources():
-    assert ErrorSources.only("bias", "noise") == ErrorSources(True, False, True, False)
+    assert ErrorSources.only("bias", "noise") == ErrorSources(True, False, True, False, False,
+                                                              False)
+    assert ErrorSources.NAMES == ("bias", "accel", "noise", "scale_factor", "rate_random_walk",
+                                  "bias_instability")
     assert ErrorSources.none().label == "none"
     assert ErrorSources().label == "all errors"
+    assert all(getattr(ErrorSources(), n) for n in ErrorSources.NAMES)
+    assert not any(getattr(ErrorSources.none(), n) for n in ErrorSources.NAMES)
     assert ErrorSources.only("accel").label == "accel"
+    assert ErrorSources.only("rate_random_walk", "noise").label == "noise + rate_random_walk"
+    assert ErrorSources(bias_instability=False).label == \
+        "bias + accel + noise + scale_factor + rate_random_walk"
     with pytest.raises(ValueError, match="unknown error source"):
         ErrorSources.only("temperature")
+
+
+# --------------------------------------------------------------------------- terms beyond Eq. 1
+
+def _with(name="MEMS", **fields):
+    return dataclasses.replace(get_gyro(name), **fields)
+
+
+def test_conventions_flicker_range():
+    assert Conventions().flicker_tau_range_s == (1.0, 1000.0)
+    conv = Conventions(flicker_tau_range_s=[0.5, 50])               # a list, from a notebook
+    assert conv.flicker_tau_range_s == (0.5, 50.0)
+
+
+def test_table1_output_is_unchanged_by_the_new_terms():
+    # the new terms draw nothing for Table 1 gyros (coefficients 0): the output of Eq. 1 with
+    # every source on is exactly the old one, built here by hand from the same generator:
+    # (w + S a + B + sigma n)(1 + k), n the first standard normals of default_rng(seed)
+    rate = np.broadcast_to(RATE[:2], (4, 2, 3))
+    for name in TABLE1:
+        spec = get_gyro(name)
+        new = measure(spec, rate, 10.0, 1000.0, ErrorSources(), rng=5)
+        off = measure(spec, rate, 10.0, 1000.0,
+                      ErrorSources(rate_random_walk=False, bias_instability=False), rng=5)
+        assert new.tobytes() == off.tobytes()
+        n = np.random.default_rng(5).standard_normal(rate.shape)
+        by_hand = (rate + sensors.accel_sensitivity_rps_per_ms2(spec) * 10.0
+                   + sensors.bias_rps(spec) + sensors.noise_sigma_rps(spec, 1000.0) * n) \
+            * (1.0 + sensors.scale_factor_error(spec))
+        assert new.tobytes() == np.clip(by_hand, -spec.range_dps * DEG,
+                                        spec.range_dps * DEG).tobytes()
+
+
+def test_zero_coefficient_is_off():
+    # a zero coefficient with the term on, and the term off with a non-zero coefficient, give
+    # exactly the output of the gyro without the term: same bytes, same generator use
+    spec = get_gyro("FOG")
+    rate = np.zeros((3, 500, 3))
+    base = measure(spec, rate, 0.0, 1000.0, ErrorSources(), rng=9)
+    for field, source in (("rate_random_walk_dps_per_rts", "rate_random_walk"),
+                          ("bias_instability_dps", "bias_instability")):
+        assert measure(_with("FOG", **{field: 0.0}), rate, 0.0, 1000.0, ErrorSources(),
+                       rng=9).tobytes() == base.tobytes()
+        assert measure(_with("FOG", **{field: 1e-3}), rate, 0.0, 1000.0,
+                       ErrorSources(**{source: False}), rng=9).tobytes() == base.tobytes()
+        # on and non-zero: it does change the output
+        assert not np.array_equal(measure(_with("FOG", **{field: 1e-3}), rate, 0.0, 1000.0,
+                                          ErrorSources(), rng=9), base)
+
+
+def test_rate_random_walk_construction_by_hand():
+    # after the white noise, from the same generator: b_k = K (sqrt(dt/2) n_0 + sqrt(dt)
+    # sum_{1..k} n_j), the Wiener process at the sample mid-times (k + 1/2) dt
+    fs, k_dps = 400.0, 0.02
+    spec = _with("FOG", rate_random_walk_dps_per_rts=k_dps)
+    rate = np.zeros((2, 50, 3))
+    out = measure(spec, rate, 0.0, fs, ErrorSources.only("noise", "rate_random_walk"), rng=4)
+    g = np.random.default_rng(4)
+    white = sensors.noise_sigma_rps(spec, fs) * g.standard_normal(rate.shape)
+    n = g.standard_normal(rate.shape)
+    dt = 1.0 / fs
+    b = np.empty_like(n)
+    for run in range(2):
+        for ax in range(3):
+            acc = k_dps * DEG * np.sqrt(dt / 2) * n[run, 0, ax]
+            b[run, 0, ax] = acc
+            for j in range(1, 50):
+                acc += k_dps * DEG * np.sqrt(dt) * n[run, j, ax]
+                b[run, j, ax] = acc
+    # cumsum vs the loop: ~50 additions, relative to the size of the walk
+    assert_allclose(out, white + b, rtol=0, atol=64 * U * np.abs(b).max())
+    # alone: the walk is built from the first draws
+    alone = measure(spec, rate, 0.0, fs, ErrorSources.only("rate_random_walk"), rng=4)
+    g = np.random.default_rng(4)
+    n = g.standard_normal(rate.shape)
+    n[..., 0, :] *= np.sqrt(0.5)
+    assert_allclose(alone, np.cumsum(k_dps * DEG * np.sqrt(dt) * n, axis=-2), rtol=4 * U)
+
+
+def test_bias_instability_construction_by_hand():
+    # one array of draws per Gauss-Markov term, shortest correlation time first, after the
+    # white noise and the rate random walk; x_0 = sigma n_0, x_k = phi x_(k-1) +
+    # sigma sqrt(1 - phi^2) n_k (the exact discretisation, stationary from the start)
+    fs = 100.0
+    conv = Conventions(flicker_tau_range_s=(0.1, 10.0))
+    spec = _with("FOG", bias_instability_dps=0.01, rate_random_walk_dps_per_rts=1e-3)
+    rate = np.zeros((2, 40, 3))
+    out = measure(spec, rate, 0.0, fs, ErrorSources.only("noise", "rate_random_walk",
+                                                        "bias_instability"), conv, rng=8)
+    corr, sig = sensors.flicker_gm_terms(spec, conv)
+    assert_allclose(corr, [0.01, 0.1, 1.0, 10.0], rtol=4 * U)     # tau_min * 10^j
+    g = np.random.default_rng(8)
+    white = sensors.noise_sigma_rps(spec, fs) * g.standard_normal(rate.shape)
+    steps = g.standard_normal(rate.shape) * 1e-3 * DEG * np.sqrt(1 / fs)
+    steps[..., 0, :] *= np.sqrt(0.5)
+    total = white + np.cumsum(steps, axis=-2)
+    for c, s in zip(corr, sig):
+        n = g.standard_normal(rate.shape)
+        phi = np.exp(-1 / (fs * c))
+        x = np.empty_like(n)
+        x[:, 0] = s * n[:, 0]
+        for k in range(1, 40):
+            x[:, k] = phi * x[:, k - 1] + s * np.sqrt(1 - phi ** 2) * n[:, k]
+        total = total + x
+    assert_allclose(out, total, rtol=0, atol=1e-13 * np.abs(total).max())  # recursion roundings
+
+
+def test_random_terms_need_an_rng():
+    for field in ("rate_random_walk_dps_per_rts", "bias_instability_dps"):
+        spec = _with("MEMS", **{field: 1e-3})
+        source = "rate_random_walk" if field.startswith("rate") else "bias_instability"
+        with pytest.raises(ValueError, match="rng"):
+            measure(spec, np.zeros((10, 3)), 0.0, 1000.0, ErrorSources.only(source))
+
+
+def test_bias_instability_is_stationary_from_the_start():
+    # the variance of the flicker bias is sum sigma_j^2 at the first sample and at the last
+    # (chi^2 bounds, two-sided 1e-6, on 3 axes x 4000 runs)
+    spec = _with("FOG", bias_instability_dps=0.01)
+    conv = Conventions(flicker_tau_range_s=(0.01, 1.0))
+    out = measure(spec, np.zeros((4000, 200, 3)), 0.0, 100.0,
+                  ErrorSources.only("bias_instability"), conv, rng=21)
+    var = np.sum(sensors.flicker_gm_terms(spec, conv)[1] ** 2)
+    for k in (0, 199):
+        x = out[:, k, :].ravel()
+        lo, hi = _std_bounds(x.size)
+        assert lo < x.std(ddof=1) / np.sqrt(var) < hi
+
+
+def test_gauss_markov_avar_against_numerical_integration():
+    # AVAR = (4 V(tau) - V(2 tau)) / (2 tau^2), V(u) = 2 int_0^u (u - v) R(v) dv the variance of
+    # the integral over u of a process with autocorrelation R(v) = exp(-v / T): quad, independent
+    # of the closed form
+    from scipy import integrate
+
+    def v(u, corr):
+        return 2 * integrate.quad(lambda s: (u - s) * np.exp(-s / corr), 0, u,
+                                  epsabs=0, epsrel=1e-13)[0]
+
+    corr = 2.0
+    for tau in (1e-3, 0.05, 1.0, 3.78, 40.0, 500.0):
+        expected = (4 * v(tau, corr) - v(2 * tau, corr)) / (2 * tau ** 2)
+        assert_allclose(sensors.gauss_markov_avar(tau, corr), expected, rtol=1e-9)
+    # either side of x = 1e-2, where the series takes over, the IEEE Std 952 expression typed
+    # in directly (its cancellation costs eps / x^2 ~ 2e-12 there), and the limits 2x/3, 2/x
+    for x in (0.99e-2, 1.01e-2):
+        ieee = (2 / x) * (1 - (3 - 4 * np.exp(-x) + np.exp(-2 * x)) / (2 * x))
+        assert_allclose(sensors.gauss_markov_avar(x, 1.0), ieee, rtol=1e-9)
+    assert_allclose(sensors.gauss_markov_avar(1e-8, 1.0), 2e-8 / 3, rtol=1e-7)
+    assert_allclose(sensors.gauss_markov_avar(1e7, 1.0), 2e-7, rtol=1e-6)
+
+
+def test_flicker_model_adev_is_flat_within_its_ripple():
+    # the sum's ADEV (analytic) is within flicker_adev_ripple of sqrt(2 ln2 / pi) B_f over the
+    # tau range, and the ripple is small: 1.3 % for the default range
+    assert_allclose(sensors.FLICKER_ADEV_FACTOR, 0.6642824702679597, rtol=1e-15)  # sqrt(2ln2/pi)
+    spec = _with("FOG", bias_instability_dps=0.01)
+    ripple = sensors.flicker_adev_ripple()
+    assert 0.005 < ripple < 0.013
+    corr, sig = sensors.flicker_gm_terms(spec)
+    assert_allclose(corr, [0.1, 1.0, 10.0, 100.0, 1000.0], rtol=4 * U)
+    assert np.all(sig > 0)
+    tau = np.geomspace(1.0, 1000.0, 2001)
+    adev = np.sqrt(sum(s ** 2 * sensors.gauss_markov_avar(tau, c) for c, s in zip(corr, sig)))
+    rel = adev / (sensors.FLICKER_ADEV_FACTOR * 0.01 * DEG) - 1
+    assert np.max(np.abs(rel)) <= ripple * (1 + 1e-4)         # (a grid maximum, both)
+    assert np.max(np.abs(rel)) > 0.9 * ripple                  # the stated ripple is attained
+    # outside the range it falls off: not a flicker floor there
+    out = np.sqrt(sum(s ** 2 * sensors.gauss_markov_avar([1e-3, 1e6], c) for c, s in
+                      zip(corr, sig))) / (sensors.FLICKER_ADEV_FACTOR * 0.01 * DEG)
+    assert np.all(out < 0.5)
+    # a zero coefficient: zero sigmas, and the same ripple for any range
+    assert np.all(sensors.flicker_gm_terms(get_gyro("FOG"))[1] == 0)
+    assert sensors.flicker_adev_ripple(Conventions(flicker_tau_range_s=(0.01, 0.1))) < 0.02

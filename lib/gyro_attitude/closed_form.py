@@ -13,6 +13,15 @@ exact (noise-free, every axis disturbed as the model does)
 noise (sigma the per-sample std, fs the sample rate, rectangular integration)
     std of the integrated angle after n = t fs samples: sigma sqrt(n) / fs = sigma sqrt(t / fs),
     times (1 + k) when the scale factor is on; = N sqrt(t) under the default "sqrt_fs".
+rate random walk (coefficient K; the model samples K W(t) at the mid-times, see sensors.py)
+    continuous: std K t^(3/2) / sqrt(3); the model's sum after n samples, dt = 1/fs:
+    K dt^(3/2) sqrt(n^3 / 3 + n / 6), relative difference 1 / (4 n^2) in the std.
+bias instability (the stationary Gauss-Markov sum of sensors.flicker_gm_terms)
+    each term (variance sigma^2, correlation time T) integrates to an angle of variance
+    2 sigma^2 T^2 h(t / T), h(x) = x - (1 - e^-x), continuous; the model's rectangular sum of
+    the exact AR(1) samples x_k = phi x_(k-1) + ..., phi = e^(-a), a = dt / T, has variance
+    sigma^2 dt^2 [n + 2 phi (h(n a) - n h(a)) / (1 - phi)^2]; the terms are independent, so the
+    variances add. ADEV of the sum: sum_j sigma_j^2 gauss_markov_avar(tau, T_j).
 
 API
 ---
@@ -23,7 +32,12 @@ first_order_error_deg
 exact_constant_error_deg
     The exact noise-free Euler error of a constant-rate run, all three channels.
 noise_angle_std_deg
-    Standard deviation of the noise-only attitude error versus time.
+    Standard deviation of the noise-only attitude error versus time (white noise, or every
+    random term that is on).
+rate_random_walk_angle_std_deg, bias_instability_angle_std_deg
+    The same for the two noise terms beyond Eq. 1, each alone.
+rate_random_walk_adev_dps, bias_instability_adev_dps
+    Their Allan deviations (the rate noise, not the angle).
 time_to_reach_s
     When a first-order error with noise band first reaches a threshold.
 """
@@ -33,13 +47,17 @@ from __future__ import annotations
 import numpy as np
 
 from . import attitude
-from .sensors import (Conventions, ErrorSources, GyroSpec, accel_sensitivity_rps_per_ms2,
-                      bias_rps, noise_sigma_rps, resolve_gyro, scale_factor_error)
+from ._validate import check_positive
+from .sensors import (Conventions, ErrorSources, GyroSpec, _expm1_plus,
+                      accel_sensitivity_rps_per_ms2, bias_rps, flicker_gm_terms,
+                      gauss_markov_avar, noise_sigma_rps, rate_random_walk_rps_per_rts,
+                      resolve_gyro, scale_factor_error)
 from .units import DEG, RAD
 
 __all__ = ["bias_error_deg", "accel_error_deg", "scale_factor_error_deg",
            "first_order_error_deg", "exact_constant_error_deg", "noise_angle_std_deg",
-           "time_to_reach_s"]
+           "rate_random_walk_angle_std_deg", "bias_instability_angle_std_deg",
+           "rate_random_walk_adev_dps", "bias_instability_adev_dps", "time_to_reach_s"]
 
 
 def _k(spec, sources, conventions):
@@ -125,17 +143,177 @@ def exact_constant_error_deg(gyro, rate_dps, accel_ms2, t_s,
     return attitude.wrap_deg((clean - dist) * RAD)
 
 
-def noise_angle_std_deg(gyro, t_s, fs_hz: float, conventions: Conventions = Conventions(),
-                        scale_factor: bool = False) -> np.ndarray:
-    """Standard deviation of the noise-only angle error at times t_s, deg.
+def _times(t_s, name: str = "t_s") -> np.ndarray:
+    t = np.asarray(t_s, dtype=float)
+    if not np.all(np.isfinite(t)) or np.any(t < 0):
+        raise ValueError(f"{name}: must be finite and >= 0")
+    return t
 
-    sigma * sqrt(t / fs) with sigma the per-sample std of the chosen noise convention (exact for
-    the rectangular integration at t = whole samples; band limiting is not accounted for).
+
+def _white_var_rad2(spec, t, fs_hz, conventions):
+    sigma = noise_sigma_rps(spec, fs_hz, conventions)
+    return sigma ** 2 * t / fs_hz
+
+
+def _rrw_var_rad2(spec, t, fs_hz):
+    k = rate_random_walk_rps_per_rts(spec)
+    if fs_hz is None:
+        return k ** 2 * t ** 3 / 3.0
+    dt = 1.0 / check_positive("fs_hz", fs_hz)
+    n = t * fs_hz
+    return k ** 2 * dt ** 3 * (n ** 3 / 3.0 + n / 6.0) * (n > 0)
+
+
+def _flicker_var_rad2(spec, t, fs_hz, conventions):
+    total = np.zeros_like(t)
+    for corr, sigma in zip(*flicker_gm_terms(spec, conventions)):
+        if fs_hz is None:
+            total = total + 2.0 * sigma ** 2 * corr ** 2 * _expm1_plus(t / corr)
+        else:
+            dt = 1.0 / check_positive("fs_hz", fs_hz)
+            a = dt / corr
+            n = t * fs_hz
+            phi = np.exp(-a)
+            inner = n + 2.0 * phi * (_expm1_plus(n * a) - n * _expm1_plus(a)) / np.expm1(-a) ** 2
+            total = total + sigma ** 2 * dt ** 2 * inner * (n > 0)
+    return total
+
+
+def _gain(spec, conventions, scale_factor):
+    return 1.0 + scale_factor_error(spec, conventions) if scale_factor else 1.0
+
+
+def noise_angle_std_deg(gyro, t_s, fs_hz: float, conventions: Conventions = Conventions(),
+                        scale_factor: bool = False,
+                        sources: ErrorSources | None = None) -> np.ndarray:
+    """Standard deviation of the random part of the angle error at times t_s, deg.
+
+    Parameters
+    ----------
+    gyro : str, GyroSpec or mapping
+    t_s : array_like, shape (...)
+        Times since the start, s.
+    fs_hz : float
+        Sample rate, Hz.
+    conventions : Conventions
+    scale_factor : bool
+        Multiply by (1 + dK/K), the scale factor acting on the noise inside Eq. 1.
+    sources : ErrorSources, optional
+        None (default): the white noise nu alone, sigma sqrt(t / fs) with sigma the per-sample
+        std of the chosen noise convention (exact for the rectangular integration at t = whole
+        samples). An ErrorSources: the root-sum-square of the random terms it has on, white
+        noise, rate random walk and bias instability, each in the model's discretisation
+        (independent, so their variances add), times (1 + dK/K) if ``scale_factor`` or
+        sources.scale_factor is on.
+
+    Returns
+    -------
+    ndarray, shape of t_s. Band limiting is not accounted for.
     """
     spec = resolve_gyro(gyro)
-    k = scale_factor_error(spec, conventions) if scale_factor else 0.0
-    sigma = noise_sigma_rps(spec, fs_hz, conventions)
-    return sigma * RAD * np.sqrt(np.asarray(t_s, dtype=float) / fs_hz) * (1.0 + k)
+    t = np.asarray(t_s, dtype=float)
+    if sources is None:
+        sigma = noise_sigma_rps(spec, fs_hz, conventions)
+        return sigma * RAD * np.sqrt(t / fs_hz) * _gain(spec, conventions, scale_factor)
+    if not isinstance(sources, ErrorSources):
+        raise ValueError(f"sources: must be an ErrorSources or None, got "
+                         f"{type(sources).__name__}")
+    t = _times(t_s)
+    check_positive("fs_hz", fs_hz)
+    var = np.zeros_like(t)
+    if sources.noise:
+        var = var + _white_var_rad2(spec, t, fs_hz, conventions)
+    if sources.rate_random_walk:
+        var = var + _rrw_var_rad2(spec, t, fs_hz)
+    if sources.bias_instability:
+        var = var + _flicker_var_rad2(spec, t, fs_hz, conventions)
+    gain = _gain(spec, conventions, scale_factor or sources.scale_factor)
+    return np.sqrt(var) * RAD * gain
+
+
+def rate_random_walk_angle_std_deg(gyro, t_s, fs_hz: float | None = None,
+                                   conventions: Conventions = Conventions(),
+                                   scale_factor: bool = False) -> np.ndarray:
+    """Standard deviation of the angle error from the rate random walk alone, deg.
+
+    Parameters
+    ----------
+    gyro : str, GyroSpec or mapping
+    t_s : array_like, shape (...)
+        Times since the start, s (>= 0).
+    fs_hz : float, optional
+        None: the continuous form K t^(3/2) / sqrt(3). A sample rate: the model's exact
+        discrete sum, K dt^(3/2) sqrt(n^3/3 + n/6) with n = t fs (std within 1 / (4 n^2) of
+        the continuous form).
+    conventions : Conventions
+        Used for dK/K only.
+    scale_factor : bool
+        Multiply by (1 + dK/K).
+
+    Returns
+    -------
+    ndarray, shape of t_s.
+    """
+    spec = resolve_gyro(gyro)
+    t = _times(t_s)
+    return np.sqrt(_rrw_var_rad2(spec, t, fs_hz)) * RAD * _gain(spec, conventions,
+                                                                 scale_factor)
+
+
+def bias_instability_angle_std_deg(gyro, t_s, fs_hz: float | None = None,
+                                   conventions: Conventions = Conventions(),
+                                   scale_factor: bool = False) -> np.ndarray:
+    """Standard deviation of the angle error from the bias-instability model alone, deg.
+
+    Parameters
+    ----------
+    gyro : str, GyroSpec or mapping
+    t_s : array_like, shape (...)
+        Times since the start, s (>= 0).
+    fs_hz : float, optional
+        None: the continuous integral of the stationary Gauss-Markov sum,
+        sqrt(sum_j 2 sigma_j^2 T_j^2 h(t / T_j)), h(x) = x - (1 - e^-x). A sample rate: the
+        model's rectangular sum of its exact AR(1) samples (module docstring).
+    conventions : Conventions
+        Its flicker_tau_range_s fixes the Gauss-Markov terms; dK/K for ``scale_factor``.
+    scale_factor : bool
+        Multiply by (1 + dK/K).
+
+    Returns
+    -------
+    ndarray, shape of t_s.
+    """
+    spec = resolve_gyro(gyro)
+    t = _times(t_s)
+    return np.sqrt(_flicker_var_rad2(spec, t, fs_hz, conventions)) * RAD * _gain(
+        spec, conventions, scale_factor)
+
+
+def rate_random_walk_adev_dps(gyro, tau_s) -> np.ndarray:
+    """Allan deviation of the rate random walk, K sqrt(tau / 3), deg/s, shape of tau_s."""
+    spec = resolve_gyro(gyro)
+    tau = np.asarray(tau_s, dtype=float)
+    if not np.all(np.isfinite(tau)) or np.any(tau <= 0):
+        raise ValueError("tau_s: must be finite and > 0")
+    return spec.rate_random_walk_dps_per_rts * np.sqrt(tau / 3.0)
+
+
+def bias_instability_adev_dps(gyro, tau_s, conventions: Conventions = Conventions()
+                              ) -> np.ndarray:
+    """Allan deviation of the bias-instability model (continuous time), deg/s.
+
+    sqrt(sum_j sigma_j^2 gauss_markov_avar(tau, T_j)): within sensors.flicker_adev_ripple of
+    FLICKER_ADEV_FACTOR B_f (0.664 B_f) over conventions.flicker_tau_range_s, falling off
+    outside it. Shape of tau_s.
+    """
+    spec = resolve_gyro(gyro)
+    tau = np.asarray(tau_s, dtype=float)
+    if not np.all(np.isfinite(tau)) or np.any(tau <= 0):
+        raise ValueError("tau_s: must be finite and > 0")
+    avar = np.zeros_like(tau)
+    for corr, sigma in zip(*flicker_gm_terms(spec, conventions)):
+        avar = avar + sigma ** 2 * gauss_markov_avar(tau, corr)
+    return np.sqrt(avar) * RAD
 
 
 def time_to_reach_s(threshold_deg: float, drift_dps: float, noise_arw_dps_rthz: float = 0.0,

@@ -7,21 +7,53 @@ omega_i is the true (input) rate, a_r the magnitude of the resultant acceleratio
 acceleration sensitivity, B the bias, nu the noise and dK/K the scale-factor calibration error.
 The same model is applied, independently, on each of the three axes.
 
+Beyond Eq. 1, two noise terms of IEEE Std 952-1997 (Annex C) that real datasheets quote can be
+added inside the bracket, beside nu (both zero for the paper's Table 1 gyros, so its results are
+unchanged):
+
+rate random walk (coefficient K, ADEV sigma(tau) = K sqrt(tau / 3))
+    b_rrw(t) = K W(t), W a standard Wiener process with W(0) = 0. Sampled at the sample
+    mid-times t_k = (k + 1/2) / fs, like the true rate: b_k = K (W(t_0) + sum_{j=1..k} dW_j),
+    W(t_0) ~ N(0, dt / 2), dW_j ~ N(0, dt). The integrated angle then has variance
+    K^2 dt^3 (n^3 / 3 + n / 6) after n samples (continuous form K^2 t^3 / 3).
+bias instability (coefficient B_f, flicker rate noise, ADEV floor sqrt(2 ln 2 / pi) B_f)
+    Approximated, as is standard for 1/f noise, by a sum of independent stationary first-order
+    Gauss-Markov processes with correlation times spaced one per decade (van der Ziel 1950;
+    Keshner, Proc. IEEE 70(3), 1982). Correlation times T_j = tau_min 10^j, j = -1 .. J with
+    10^J >= tau_max / tau_min, for Conventions.flicker_tau_range_s = (tau_min, tau_max);
+    variances sigma_j^2 = w_j B_f^2 with weights w_j >= 0 fitted (non-negative least squares on
+    a log grid of tau) so that the sum's Allan variance
+        AVAR(tau) = sum_j sigma_j^2 (2 T_j / tau) [1 - T_j / (2 tau) (3 - 4 e^(-tau/T_j)
+                    + e^(-2 tau/T_j))]
+    (the ADEV of a Gauss-Markov process, IEEE Std 952 Annex C) equals (2 ln 2 / pi) B_f^2 over
+    the tau range. flicker_adev_ripple gives the approximation's error, max |ADEV / (0.664 B_f)
+    - 1| over the range, computed from that formula: 1.3 % for the default (1 s, 1000 s).
+    Each process starts in its stationary distribution (the bias is already wandering at
+    t = 0) and is simulated exactly: x_k = phi x_(k-1) + sigma sqrt(1 - phi^2) w_k,
+    phi = exp(-dt / T_j).
+
 API
 ---
 GyroSpec
     Immutable datasheet of one gyro, in the units of Table 1 (field names carry the unit).
-TABLE1_CSV, GYRO_NAMES, load_table1, get_gyro, spec_from_dict, load_spec
+FIELD_NAMES, OPTIONAL_FIELD_NAMES
+    Table 1's columns, and the optional fields beyond them (absolute bias, bias instability,
+    rate random walk; default 0).
+TABLE1_CSV, GYRO_NAMES, load_table1, get_gyro, spec_from_dict, load_spec, resolve_gyro
     Table 1 shipped as data; built-in gyros by name; a custom gyro (paper Fig. 2) from a dict or
-    a JSON/CSV file with the same fields.
+    a JSON file with the same fields, or from a datasheet in printed units (see datasheet.py).
 ErrorSources
-    Which error terms of Eq. 1 are switched on (the paper isolates them one at a time).
+    Which error terms are switched on (the paper isolates them one at a time).
 Conventions
     Every choice the paper leaves open, as a parameter with a documented default.
 NOISE_CONVENTIONS, SPAN_CONVENTIONS
     The allowed values of Conventions.noise and Conventions.span.
-bias_rps, scale_factor_error, accel_sensitivity_rps_per_ms2, noise_sigma_rps
+span_dps, bias_rps, scale_factor_error, accel_sensitivity_rps_per_ms2, noise_sigma_rps
     The model's parameters in SI under a set of conventions.
+rate_random_walk_rps_per_rts, bias_instability_rps
+    The coefficients of the two noise terms beyond Eq. 1, in SI.
+FLICKER_ADEV_FACTOR, flicker_gm_terms, flicker_adev_ripple, gauss_markov_avar
+    The Gauss-Markov sum that models the bias instability, and its ADEV error.
 measure
     The disturbed rate for a batch of true rate histories (vectorised over runs and time).
 """
@@ -30,7 +62,9 @@ from __future__ import annotations
 
 import csv
 import dataclasses
+import functools
 import json
+import math
 from dataclasses import dataclass
 from importlib import resources
 from pathlib import Path
@@ -38,7 +72,7 @@ from typing import Mapping
 
 import numpy as np
 
-
+from ._validate import check_positive, is_real
 from .units import DEG, G0, PERCENT
 
 TABLE1_CSV = "table1.csv"
@@ -54,6 +88,15 @@ _FIELDS = (
     ("accel_sensitivity", "dps_per_g", "acceleration sensitivity S, (deg/s)/g"),
 )
 FIELD_NAMES = tuple(f"{base}_{unit}" for base, unit, _ in _FIELDS)
+# Optional fields beyond Table 1 (default 0), with the same (base, unit, description) layout.
+_OPTIONAL_FIELDS = (
+    ("bias", "dps", "absolute bias B, deg/s (instead of bias_pct_span)"),
+    ("bias_instability", "dps", "bias instability B_f (IEEE Std 952), deg/s"),
+    ("rate_random_walk", "dps_per_rts", "rate random walk K, (deg/s)/sqrt(s)"),
+)
+OPTIONAL_FIELD_NAMES = tuple(f"{base}_{unit}" for base, unit, _ in _OPTIONAL_FIELDS)
+# sqrt(2 ln 2 / pi): the ADEV floor of flicker rate noise per unit of B_f (IEEE Std 952, Annex C)
+FLICKER_ADEV_FACTOR = math.sqrt(2.0 * math.log(2.0) / math.pi)
 
 NOISE_CONVENTIONS = {
     # name: per-sample standard deviation as a multiple of N * sqrt(fs)
@@ -92,6 +135,18 @@ class GyroSpec:
         Maximum scale-factor calibration error dK/K, percent.
     accel_sensitivity_dps_per_g : float
         Acceleration sensitivity S, (deg/s)/g.
+    bias_dps : float, optional
+        Absolute bias B, deg/s, for a datasheet that gives the bias as a rate rather than in
+        percent of span; added to the percent-of-span bias. At most one of bias_pct_span and
+        bias_dps may be non-zero. Default 0.
+    bias_instability_dps : float, optional
+        Bias instability B_f of IEEE Std 952 (flicker rate noise), deg/s: its Allan deviation
+        floor is FLICKER_ADEV_FACTOR * B_f ~= 0.664 B_f. Default 0 (off).
+    rate_random_walk_dps_per_rts : float, optional
+        Rate random walk coefficient K, (deg/s)/sqrt(s): ADEV K sqrt(tau / 3). Default 0 (off).
+
+    All values must be finite and >= 0; range_dps and bandwidth_Hz > 0. scale_factor_mV_per_dps
+    may be 0 for "not stated" (a digital-output gyro): Eq. 1 uses only dK/K.
     """
 
     name: str
@@ -102,11 +157,14 @@ class GyroSpec:
     bias_pct_span: float
     scale_factor_error_pct: float
     accel_sensitivity_dps_per_g: float
+    bias_dps: float = 0.0
+    bias_instability_dps: float = 0.0
+    rate_random_walk_dps_per_rts: float = 0.0
 
     def __post_init__(self):
         if not isinstance(self.name, str) or not self.name:
             raise ValueError("name: must be a non-empty string")
-        for field in FIELD_NAMES:
+        for field in FIELD_NAMES + OPTIONAL_FIELD_NAMES:
             value = getattr(self, field)
             try:
                 value = float(value)
@@ -114,9 +172,13 @@ class GyroSpec:
                 raise ValueError(f"{field}: must be a number, got {value!r}") from None
             if not np.isfinite(value) or value < 0:
                 raise ValueError(f"{field}: must be finite and >= 0, got {value!r}")
-            if field in ("range_dps", "bandwidth_Hz", "scale_factor_mV_per_dps") and value == 0:
+            if field in ("range_dps", "bandwidth_Hz") and value == 0:
                 raise ValueError(f"{field}: must be > 0, got {value!r}")
             object.__setattr__(self, field, value)
+        if self.bias_pct_span and self.bias_dps:
+            raise ValueError(f"bias_dps: give the bias either in percent of span (bias_pct_span"
+                             f" = {self.bias_pct_span!r}) or as a rate (bias_dps = "
+                             f"{self.bias_dps!r}), not both")
 
     def as_dict(self) -> dict:
         """The spec as a plain dict with the same field names."""
@@ -125,20 +187,25 @@ class GyroSpec:
 
 @dataclass(frozen=True)
 class ErrorSources:
-    """Which terms of Eq. 1 are on.
+    """Which error terms are on.
 
     Attributes
     ----------
     bias, accel, noise, scale_factor : bool
-        B, S*a_r, nu and dK/K respectively. Default: all on.
+        B, S*a_r, nu and dK/K of Eq. 1 respectively. Default: all on.
+    rate_random_walk, bias_instability : bool
+        The two noise terms beyond Eq. 1 (GyroSpec.rate_random_walk_dps_per_rts and
+        bias_instability_dps). Default on; a zero coefficient (every Table 1 gyro) means off.
     """
 
     bias: bool = True
     accel: bool = True
     noise: bool = True
     scale_factor: bool = True
+    rate_random_walk: bool = True
+    bias_instability: bool = True
 
-    NAMES = ("bias", "accel", "noise", "scale_factor")
+    NAMES = ("bias", "accel", "noise", "scale_factor", "rate_random_walk", "bias_instability")
 
     @classmethod
     def only(cls, *names: str) -> "ErrorSources":
@@ -151,12 +218,13 @@ class ErrorSources:
     @classmethod
     def none(cls) -> "ErrorSources":
         """Every source off: the gyro is perfect (apart from saturation / band limit)."""
-        return cls(False, False, False, False)
+        return cls(**{n: False for n in cls.NAMES})
 
     @property
     def label(self) -> str:
+        """ "all errors", "none", or the names of the sources that are on joined by " + "."""
         on = [n for n in self.NAMES if getattr(self, n)]
-        return "all errors" if len(on) == 4 else (" + ".join(on) if on else "none")
+        return "all errors" if len(on) == len(self.NAMES) else (" + ".join(on) if on else "none")
 
 
 @dataclass(frozen=True)
@@ -190,6 +258,12 @@ class Conventions:
         The body axes (0 roll, 1 pitch, 2 yaw) whose gyros carry the errors of Eq. 1; the others
         pass the true rate unchanged. Default (0, 1, 2): the paper's single three-axis gyro
         block disturbs every axis. (0,) isolates the roll channel completely.
+    flicker_tau_range_s : tuple of two floats (tau_min, tau_max), s
+        The averaging times over which the bias-instability model (a sum of Gauss-Markov
+        processes, one per decade) has a flat Allan deviation 0.664 B_f; outside it the ADEV
+        falls off. Default (1, 1000) s: the three decades a one-hour record's ADEV shows
+        with confidence (the longest tau about a quarter of the record) above the 1 s where
+        white noise no longer dominates a typical gyro. tau_max / tau_min must be >= 10.
     """
 
     span: str = "full"
@@ -201,6 +275,7 @@ class Conventions:
     bandlimit: bool = False
     g_ms2: float = G0
     disturbed_axes: tuple = (0, 1, 2)
+    flicker_tau_range_s: tuple = (1.0, 1000.0)
 
     def __post_init__(self):
         if not isinstance(self.span, str) or self.span not in SPAN_CONVENTIONS:
@@ -210,9 +285,9 @@ class Conventions:
                 f"noise: must be one of {sorted(NOISE_CONVENTIONS)}, got {self.noise!r}")
         for f in ("bias_fraction", "scale_factor_fraction", "accel_sensitivity_fraction"):
             v = getattr(self, f)
-            if not (_is_real(v) and np.isfinite(v) and -1.0 <= v <= 1.0):
+            if not (is_real(v) and np.isfinite(v) and -1.0 <= v <= 1.0):
                 raise ValueError(f"{f}: must be in [-1, 1], got {v!r}")
-        if not (_is_real(self.g_ms2) and np.isfinite(self.g_ms2) and self.g_ms2 > 0):
+        if not (is_real(self.g_ms2) and np.isfinite(self.g_ms2) and self.g_ms2 > 0):
             raise ValueError(f"g_ms2: must be > 0, got {self.g_ms2!r}")
         try:
             axes = tuple(self.disturbed_axes)
@@ -222,31 +297,45 @@ class Conventions:
             raise ValueError(f"disturbed_axes: must be distinct axes among 0, 1, 2, got "
                              f"{self.disturbed_axes!r}")
         object.__setattr__(self, "disturbed_axes", tuple(sorted(int(a) for a in axes)))
+        try:
+            taus = tuple(self.flicker_tau_range_s)
+        except TypeError:
+            taus = ()
+        if not (len(taus) == 2 and all(is_real(v) and np.isfinite(v) and v > 0 for v in taus)
+                and taus[1] >= 10.0 * taus[0]):
+            raise ValueError(f"flicker_tau_range_s: must be (tau_min, tau_max) in s, both > 0 "
+                             f"and tau_max >= 10 tau_min, got {self.flicker_tau_range_s!r}")
+        object.__setattr__(self, "flicker_tau_range_s", (float(taus[0]), float(taus[1])))
 
     def replace(self, **changes) -> "Conventions":
         """A copy with some fields changed (validated)."""
         return dataclasses.replace(self, **changes)
 
 
-def _is_real(v) -> bool:
-    """A real scalar (so that np.isfinite and comparisons neither raise TypeError nor broadcast)."""
-    return isinstance(v, (int, float, np.integer, np.floating))
-
-
 # --------------------------------------------------------------------------- specs
 
 def _field_error(key: str) -> str:
-    base_units = {base: unit for base, unit, _ in _FIELDS}
-    for base in sorted(base_units, key=len, reverse=True):
-        if key.startswith(base + "_") and key != f"{base}_{base_units[base]}":
+    all_fields = _FIELDS + _OPTIONAL_FIELDS
+    units = {}
+    for base, unit, _ in all_fields:
+        units.setdefault(base, []).append(f"{base}_{unit}")
+    descriptions = {f"{b}_{u}": d for b, u, d in all_fields}
+    for base in sorted(units, key=len, reverse=True):
+        if key.startswith(base + "_") and key not in units[base]:
             # the longest matching base decides: "scale_factor_error_x" is about scale_factor_error
-            return (f"{key}: wrong unit for {base!r}; give it as '{base}_{base_units[base]}' "
-                    f"({dict((b, d) for b, _, d in _FIELDS)[base]})")
-    return f"{key}: unknown field; allowed: name, {', '.join(FIELD_NAMES)}"
+            good = units[base][0]
+            return (f"{key}: wrong unit for {base!r}; give it as '{good}' "
+                    f"({descriptions[good]})")
+    return (f"{key}: unknown field; allowed: name, {', '.join(FIELD_NAMES)} and optionally "
+            f"{', '.join(OPTIONAL_FIELD_NAMES)}")
 
 
 def spec_from_dict(d: Mapping) -> GyroSpec:
     """Build a GyroSpec from a mapping with the Table 1 field names (units in the names).
+
+    The seven Table 1 columns (FIELD_NAMES) and name are required; OPTIONAL_FIELD_NAMES may be
+    given and default to 0. For a datasheet in printed units ("range": "490 deg/s") use
+    datasheet.spec_from_datasheet, or resolve_gyro / load_spec, which tell the two apart.
 
     Raises
     ------
@@ -255,14 +344,26 @@ def spec_from_dict(d: Mapping) -> GyroSpec:
     """
     if not isinstance(d, Mapping):
         raise ValueError(f"spec: must be a mapping of fields, got {type(d).__name__}")
-    allowed = {"name", *FIELD_NAMES}
+    allowed = {"name", *FIELD_NAMES, *OPTIONAL_FIELD_NAMES}
     for key in d:
         if key not in allowed:
             raise ValueError(_field_error(str(key)))
+    if "bias_dps" in d and "bias_pct_span" not in d:
+        # an absolute bias alone is a unit slip in this format, whose bias column is in percent
+        raise ValueError("bias_dps: wrong unit for 'bias'; the Table 1 format gives it as "
+                         "'bias_pct_span' (bias B, percent of span); bias_dps is an optional "
+                         "column beside it. For a bias in deg/s or deg/h use the datasheet "
+                         "format, e.g. \"bias\": \"0.5 deg/h\"")
     for key in ("name", *FIELD_NAMES):
         if key not in d:
             raise ValueError(f"{key}: missing field")
-    return GyroSpec(**{k: d[k] for k in ("name", *FIELD_NAMES)})
+    return GyroSpec(**{k: d[k] for k in ("name", *FIELD_NAMES, *OPTIONAL_FIELD_NAMES)
+                       if k in d})
+
+
+def _is_datasheet(d) -> bool:
+    from .datasheet import is_datasheet  # lazy: pint is imported only for datasheets
+    return is_datasheet(d)
 
 
 def load_table1() -> dict[str, GyroSpec]:
@@ -285,12 +386,17 @@ def get_gyro(name: str) -> GyroSpec:
 
 
 def load_spec(path: str | Path) -> GyroSpec:
-    """A custom gyro from a JSON file (an object with the Table 1 fields).
+    """A custom gyro from a JSON file, in either format.
+
+    The Table 1 format (numbers under unit-suffixed names, "range_dps": 490; the name defaults
+    to the file stem) or the datasheet format (strings in printed units, "range": "490 deg/s";
+    see datasheet.py). The format is told by the field names (datasheet.is_datasheet).
 
     Raises
     ------
     ValueError
-        If the file is missing, is not JSON, or a field is missing, unknown or invalid.
+        If the file is missing, is not JSON, or a field is missing, unknown or invalid; the
+        message names the file.
     """
     path = Path(path)
     try:
@@ -302,23 +408,57 @@ def load_spec(path: str | Path) -> GyroSpec:
     except json.JSONDecodeError as e:
         raise ValueError(f"gyro file {str(path)!r}: not valid JSON ({e.msg}, line {e.lineno})") \
             from None
-    if isinstance(d, dict) and "name" not in d:
-        d = {"name": path.stem, **d}
     try:
+        if _is_datasheet(d):
+            from .datasheet import spec_from_datasheet
+            return spec_from_datasheet(d)
+        if isinstance(d, dict) and "name" not in d:
+            d = {"name": path.stem, **d}
         return spec_from_dict(d)
     except ValueError as e:
         raise ValueError(f"gyro file {str(path)!r}: {e}") from None
 
 
 def resolve_gyro(gyro: "str | GyroSpec | Mapping") -> GyroSpec:
-    """A GyroSpec from a name, a mapping of fields, a JSON path ending in .json, or a spec."""
+    """A GyroSpec from any of the ways a gyro is named.
+
+    Parameters
+    ----------
+    gyro : str, GyroSpec, mapping or path
+        A Table 1 name ("MEMS", "FOG", "laser", case-insensitive), the stem of a shipped
+        datasheet in data/gyros/ ("consumer_mems", "tactical_fog", "navigation_rlg"), a mapping
+        of fields in either format, a path ending in .json (either format), or a GyroSpec.
+
+    Raises
+    ------
+    ValueError
+        For an unknown name (listing the allowed ones) or a bad file or mapping.
+    """
     if isinstance(gyro, GyroSpec):
         return gyro
     if isinstance(gyro, Mapping):
+        if _is_datasheet(gyro):
+            from .datasheet import spec_from_datasheet
+            return spec_from_datasheet(gyro)
         return spec_from_dict(gyro)
     if isinstance(gyro, (str, Path)) and str(gyro).endswith(".json"):
         return load_spec(gyro)
-    return get_gyro(gyro)
+    try:
+        return get_gyro(gyro)
+    except ValueError:
+        shipped = _shipped_datasheets()
+        if isinstance(gyro, str) and gyro in shipped:
+            return load_spec(shipped[gyro])
+        raise ValueError(f"gyro: unknown gyro {gyro!r}; allowed: {', '.join(GYRO_NAMES)} "
+                         f"(Table 1), {', '.join(_shipped_datasheets())} (shipped datasheets),"
+                         f" a GyroSpec, a mapping of fields or a .json path") from None
+
+
+def _shipped_datasheets() -> dict:
+    """name -> path of the example datasheets in data/gyros/ (file stem -> file)."""
+    folder = resources.files(__package__).joinpath("data", "gyros")
+    return {Path(f.name).stem: str(f) for f in sorted(folder.iterdir(), key=lambda f: f.name)
+            if f.name.endswith(".json")} if folder.is_dir() else {}
 
 
 # --------------------------------------------------------------------------- parameters in SI
@@ -329,7 +469,10 @@ def span_dps(spec: GyroSpec, conventions: Conventions = Conventions()) -> float:
 
 
 def bias_rps(spec: GyroSpec, conventions: Conventions = Conventions()) -> float:
-    """B, rad/s: bias_pct_span percent of the span, times bias_fraction."""
+    """B, rad/s: bias_pct_span percent of the span (or bias_dps), times bias_fraction."""
+    if spec.bias_dps:
+        return (spec.bias_pct_span * PERCENT * span_dps(spec, conventions) * DEG
+                + spec.bias_dps * DEG) * conventions.bias_fraction
     return (spec.bias_pct_span * PERCENT * span_dps(spec, conventions) * DEG
             * conventions.bias_fraction)
 
@@ -349,7 +492,7 @@ def accel_sensitivity_rps_per_ms2(spec: GyroSpec,
 def noise_sigma_rps(spec: GyroSpec, fs_hz: float,
                     conventions: Conventions = Conventions()) -> float:
     """Per-sample standard deviation of nu, rad/s, under ``conventions.noise``."""
-    _check_positive("fs_hz", fs_hz)
+    check_positive("fs_hz", fs_hz)
     n = spec.noise_density_dps_per_rtHz * DEG
     return {
         "sqrt_fs": n * np.sqrt(fs_hz),
@@ -359,24 +502,101 @@ def noise_sigma_rps(spec: GyroSpec, fs_hz: float,
     }[conventions.noise]
 
 
-def _check_open_unit(name: str, value) -> float:
-    """value as a float in the open interval (0, 1), else ValueError naming ``name``."""
-    try:
-        ok = bool(np.isfinite(value) and 0.0 < value < 1.0)
-    except TypeError:
-        ok = False
-    if not ok:
-        raise ValueError(f"{name}: must be in (0, 1), got {value!r}")
-    return float(value)
+def rate_random_walk_rps_per_rts(spec: GyroSpec) -> float:
+    """Rate random walk coefficient K, (rad/s)/sqrt(s)."""
+    return spec.rate_random_walk_dps_per_rts * DEG
 
 
-def _check_positive(name: str, value) -> None:
-    try:
-        ok = np.isfinite(value) and value > 0
-    except TypeError:
-        ok = False
-    if not ok:
-        raise ValueError(f"{name}: must be a finite number > 0, got {value!r}")
+def bias_instability_rps(spec: GyroSpec) -> float:
+    """Bias instability B_f (IEEE Std 952), rad/s; the ADEV floor is FLICKER_ADEV_FACTOR B_f."""
+    return spec.bias_instability_dps * DEG
+
+
+def _expm1_plus(y: np.ndarray) -> np.ndarray:
+    """h(y) = exp(-y) - 1 + y, accurate for small y (series below 1e-2), shape of y."""
+    y = np.asarray(y, dtype=float)
+    small = y < 1e-2
+    ys = np.where(small, y, 0.0)
+    series = ys * ys * (1 / 2 - ys * (1 / 6 - ys * (1 / 24 - ys * (1 / 120 - ys / 720))))
+    with np.errstate(invalid="ignore"):
+        direct = np.expm1(-y) + y
+    return np.where(small, series, direct)
+
+
+def gauss_markov_avar(tau_s, corr_time_s: float) -> np.ndarray:
+    """Allan variance of a stationary first-order Gauss-Markov process of unit variance.
+
+    AVAR(tau) = (2 T / tau) [1 - T / (2 tau) (3 - 4 exp(-tau/T) + exp(-2 tau/T))]
+    (IEEE Std 952-1997, Annex C), written as (2 / x^2) [2 h(x) - h(2 x) / 2] with x = tau / T
+    and h(y) = exp(-y) - 1 + y, and by its series 2x/3 - x^2/2 + 7x^3/30 - x^4/12 + 31x^5/1260
+    below x = 1e-2 (the bracket cancels there).
+
+    Parameters
+    ----------
+    tau_s : array_like, shape (...)
+        Averaging times, s, > 0.
+    corr_time_s : float
+        Correlation time T, s.
+
+    Returns
+    -------
+    ndarray, shape (...): AVAR / sigma^2 (dimensionless).
+    """
+    x = np.asarray(tau_s, dtype=float) / corr_time_s
+    small = x < 1e-2
+    xs = np.where(small, x, 1.0)
+    series = xs * (2 / 3 - xs * (1 / 2 - xs * (7 / 30 - xs * (1 / 12 - xs * 31 / 1260))))
+    xl = np.where(small, 1.0, x)
+    direct = (2.0 / xl ** 2) * (2.0 * _expm1_plus(xl) - 0.5 * _expm1_plus(2.0 * xl))
+    return np.where(small, series, direct)
+
+
+@functools.lru_cache(maxsize=32)
+def _flicker_design(tau_range_s: tuple) -> tuple:
+    """Correlation times and unit-B_f variances of the Gauss-Markov sum (cached per range)."""
+    from scipy.optimize import nnls  # lazy: only a gyro with bias instability needs it
+    lo, hi = tau_range_s
+    n_dec = int(math.ceil(math.log10(hi / lo) - 1e-9))
+    corr = lo * 10.0 ** np.arange(-1, n_dec + 1)
+    tau = np.geomspace(lo, hi, 50 * n_dec + 1)
+    target = FLICKER_ADEV_FACTOR ** 2
+    a = np.stack([gauss_markov_avar(tau, c) for c in corr], axis=-1) / target
+    weights, _ = nnls(a, np.ones(tau.size))
+    fine = np.geomspace(lo, hi, 2000 * n_dec + 1)
+    adev = np.sqrt(np.stack([gauss_markov_avar(fine, c) for c in corr], axis=-1) @ weights
+                   / target)
+    ripple = float(np.max(np.abs(adev - 1.0)))
+    return tuple(corr), tuple(weights), ripple
+
+
+def flicker_gm_terms(spec: GyroSpec, conventions: Conventions = Conventions()
+                     ) -> tuple[np.ndarray, np.ndarray]:
+    """The Gauss-Markov processes whose sum models the bias instability.
+
+    Parameters
+    ----------
+    spec : GyroSpec
+    conventions : Conventions
+        Its flicker_tau_range_s sets the correlation times.
+
+    Returns
+    -------
+    corr_times_s : ndarray, shape (m,)
+        Correlation times T_j, s, one per decade from tau_min / 10 up (m = 5 by default).
+    sigmas_rps : ndarray, shape (m,)
+        Stationary standard deviations sigma_j = sqrt(w_j) B_f, rad/s (zeros when B_f = 0).
+    """
+    corr, weights, _ = _flicker_design(conventions.flicker_tau_range_s)
+    return np.array(corr), np.sqrt(np.array(weights)) * bias_instability_rps(spec)
+
+
+def flicker_adev_ripple(conventions: Conventions = Conventions()) -> float:
+    """max |ADEV(tau) / (FLICKER_ADEV_FACTOR B_f) - 1| of the Gauss-Markov sum over the range.
+
+    Computed from the analytic ADEV (gauss_markov_avar) on 2000 log-spaced taus per decade over
+    conventions.flicker_tau_range_s; the same for every B_f. About 0.013 for (1, 1000) s.
+    """
+    return _flicker_design(conventions.flicker_tau_range_s)[2]
 
 
 # --------------------------------------------------------------------------- the model
@@ -399,21 +619,28 @@ def measure(spec: GyroSpec, rate_rps: np.ndarray, accel_ms2: "np.ndarray | float
         Sample rate, Hz (enters the noise discretisation and the band limit).
     sources : ErrorSources
     conventions : Conventions
-    rng : numpy.random.Generator or int seed
-        Required when ``sources.noise`` is on; same seed, same numbers.
+    rng : numpy.random.Generator, int seed or SeedSequence
+        Required when a random term is on with a non-zero coefficient; same seed, same numbers.
+        The draws come in a fixed order from the one generator: the white noise nu (one
+        standard normal per sample and axis), then the rate random walk, then the bias
+        instability (one array per Gauss-Markov term, shortest correlation time first), each
+        only when it is on and its coefficient is non-zero. A gyro without the last two terms
+        (Table 1) therefore gets exactly the numbers it got before they existed.
 
     Returns
     -------
     ndarray, shape (..., n_samples, 3)
-        Measured rates, rad/s. The same B, S and dK/K on every axis; independent noise per axis
-        and per run.
+        Measured rates, rad/s:
+        (omega_i + S a_r + B + nu + b_rrw + b_flicker)(1 + dK/K), then the band limit, the
+        undisturbed axes and the saturation. The same B, S and dK/K on every axis; independent
+        random terms per axis and per run (see the module docstring for b_rrw and b_flicker).
     """
     rate = np.asarray(rate_rps, dtype=float)
     if rate.ndim < 2 or rate.shape[-1] != 3:
         raise ValueError(f"rate_rps: must have shape (..., n_samples, 3), got {rate.shape}")
     if not np.all(np.isfinite(rate)):
         raise ValueError("rate_rps: must be finite")
-    _check_positive("fs_hz", fs_hz)
+    check_positive("fs_hz", fs_hz)
     accel = np.asarray(accel_ms2, dtype=float)
     if not np.all(np.isfinite(accel)):
         raise ValueError("accel_ms2: must be finite")
@@ -428,11 +655,17 @@ def measure(spec: GyroSpec, rate_rps: np.ndarray, accel_ms2: "np.ndarray | float
         out += (accel_sensitivity_rps_per_ms2(spec, conventions) * accel)[..., None]
     if sources.bias:
         out += bias_rps(spec, conventions)
+    gen = None
     if sources.noise and spec.noise_density_dps_per_rtHz:
-        if rng is None:
-            raise ValueError("rng: a numpy Generator or integer seed is needed when noise is on")
-        rng = np.random.default_rng(rng)
-        out += noise_sigma_rps(spec, fs_hz, conventions) * rng.standard_normal(rate.shape)
+        gen = _generator(rng)
+        out += noise_sigma_rps(spec, fs_hz, conventions) * gen.standard_normal(rate.shape)
+    # the terms beyond Eq. 1 draw after the white noise, and only when present
+    if sources.rate_random_walk and spec.rate_random_walk_dps_per_rts:
+        gen = _generator(rng) if gen is None else gen
+        out += _rate_random_walk(gen, rate_random_walk_rps_per_rts(spec), fs_hz, rate.shape)
+    if sources.bias_instability and spec.bias_instability_dps:
+        gen = _generator(rng) if gen is None else gen
+        out += _flicker(gen, *flicker_gm_terms(spec, conventions), fs_hz, rate.shape)
     if sources.scale_factor:
         out *= 1.0 + scale_factor_error(spec, conventions)
     if conventions.bandlimit:
@@ -452,9 +685,43 @@ def measure(spec: GyroSpec, rate_rps: np.ndarray, accel_ms2: "np.ndarray | float
     return out
 
 
+def _generator(rng) -> np.random.Generator:
+    if rng is None:
+        raise ValueError("rng: a numpy Generator or integer seed is needed when a random error "
+                         "term (noise, rate_random_walk, bias_instability) is on")
+    return np.random.default_rng(rng)
+
+
+def _rate_random_walk(gen: np.random.Generator, k_rps_per_rts: float, fs_hz: float,
+                      shape: tuple) -> np.ndarray:
+    """K W(t_k) at the sample mid-times t_k = (k + 1/2) dt, W(0) = 0, shape ``shape``."""
+    dt = 1.0 / fs_hz
+    steps = gen.standard_normal(shape)
+    steps *= k_rps_per_rts * math.sqrt(dt)
+    steps[..., 0, :] *= math.sqrt(0.5)           # the first increment spans dt / 2
+    return np.cumsum(steps, axis=-2)
+
+
+def _flicker(gen: np.random.Generator, corr_times_s: np.ndarray, sigmas_rps: np.ndarray,
+             fs_hz: float, shape: tuple) -> np.ndarray:
+    """Sum of stationary first-order Gauss-Markov processes along axis -2, shape ``shape``."""
+    from scipy import signal  # lazy, as for the band limit
+    dt = 1.0 / fs_hz
+    total = np.zeros(shape)
+    for corr, sigma in zip(corr_times_s, sigmas_rps):
+        phi = math.exp(-dt / corr)
+        e = gen.standard_normal(shape)
+        e *= sigma * math.sqrt(-math.expm1(-2.0 * dt / corr))
+        e[..., 0, :] *= 1.0 / math.sqrt(-math.expm1(-2.0 * dt / corr))  # x_0 ~ N(0, sigma^2)
+        total += signal.lfilter([1.0], [1.0, -phi], e, axis=-2)
+    return total
+
+
 __all__ = [
-    "GyroSpec", "ErrorSources", "Conventions", "FIELD_NAMES", "GYRO_NAMES", "TABLE1_CSV",
-    "NOISE_CONVENTIONS", "SPAN_CONVENTIONS", "load_table1", "get_gyro", "spec_from_dict",
-    "load_spec", "resolve_gyro", "span_dps", "bias_rps", "scale_factor_error",
-    "accel_sensitivity_rps_per_ms2", "noise_sigma_rps", "measure",
+    "GyroSpec", "ErrorSources", "Conventions", "FIELD_NAMES", "OPTIONAL_FIELD_NAMES",
+    "GYRO_NAMES", "TABLE1_CSV", "NOISE_CONVENTIONS", "SPAN_CONVENTIONS", "FLICKER_ADEV_FACTOR",
+    "load_table1", "get_gyro", "spec_from_dict", "load_spec", "resolve_gyro", "span_dps",
+    "bias_rps", "scale_factor_error", "accel_sensitivity_rps_per_ms2", "noise_sigma_rps",
+    "rate_random_walk_rps_per_rts", "bias_instability_rps", "gauss_markov_avar",
+    "flicker_gm_terms", "flicker_adev_ripple", "measure",
 ]

@@ -1,0 +1,298 @@
+"""Tests of gyro_attitude.datasheet: datasheets in printed units, read with pint."""
+
+import json
+import math
+from importlib import resources
+
+import numpy as np
+import pytest
+from numpy.testing import assert_allclose
+
+from gyro_attitude import closed_form, datasheet, sensors
+from gyro_attitude.datasheet import (DATASHEET_FIELDS, is_datasheet, load_datasheet,
+                                     parse_quantity, spec_from_datasheet)
+from gyro_attitude.sensors import ErrorSources, load_spec, measure, resolve_gyro
+
+# unit conversions and rounding: a few products and one division per value
+R = 1e-14
+RAD_DEG = 180 / math.pi
+G0 = 9.80665
+
+# (field, printed value, GyroSpec field, value there) -- the last typed from a hand calculation
+SPELLINGS = [
+    ("range", "490 deg/s", "range_dps", 490.0),
+    ("range", "490 dps", "range_dps", 490.0),
+    ("range", "490 °/s", "range_dps", 490.0),
+    ("range", "29400 deg/min", "range_dps", 490.0),                # / 60
+    ("range", "1764000 deg/h", "range_dps", 490.0),                # / 3600
+    ("range", "1 rad/s", "range_dps", RAD_DEG),
+    ("range", "2 mrad/s", "range_dps", 2e-3 * RAD_DEG),
+    ("range", "490deg/s", "range_dps", 490.0),
+    ("bandwidth", "440 Hz", "bandwidth_Hz", 440.0),
+    ("bandwidth", "0.44 kHz", "bandwidth_Hz", 440.0),
+    ("bandwidth", "440 1/s", "bandwidth_Hz", 440.0),
+    ("bias", "0.5 deg/h", "bias_dps", 0.5 / 3600),
+    ("bias", "0.5 dph", "bias_dps", 0.5 / 3600),
+    ("bias", "0.5 °/hr", "bias_dps", 0.5 / 3600),
+    ("bias", "1.8 arcsec/s", "bias_dps", 1.8 / 3600),
+    ("bias", "1 deg/s", "bias_dps", 1.0),
+    ("bias", "0.1 % of span", "bias_pct_span", 0.1),
+    ("bias", "0.1 percent of the span", "bias_pct_span", 0.1),
+    ("bias", "1000 ppm of span", "bias_pct_span", 0.1),
+    ("angle_random_walk", "0.012 deg/sqrt(h)", "noise_density_dps_per_rtHz", 0.012 / 60),
+    ("angle_random_walk", "0.012 deg/√h", "noise_density_dps_per_rtHz", 0.012 / 60),
+    ("angle_random_walk", "0.012 °/√hr", "noise_density_dps_per_rtHz", 0.012 / 60),
+    ("angle_random_walk", "0.012 deg/h^0.5", "noise_density_dps_per_rtHz", 0.012 / 60),
+    ("angle_random_walk", "0.0002 deg/sqrt(s)", "noise_density_dps_per_rtHz", 0.0002),
+    ("angle_random_walk", "0.72 deg/h/sqrt(Hz)", "noise_density_dps_per_rtHz", 0.72 / 3600),
+    ("noise_density", "0.0035 (deg/s)/sqrt(Hz)", "noise_density_dps_per_rtHz", 0.0035),
+    ("noise_density", "0.0035 deg/s/sqrt(Hz)", "noise_density_dps_per_rtHz", 0.0035),
+    ("noise_density", "0.0035 deg/s/rtHz", "noise_density_dps_per_rtHz", 0.0035),
+    ("noise_density", "0.0035 dps/√Hz", "noise_density_dps_per_rtHz", 0.0035),
+    ("noise_density", "12.6 deg/h/sqrt(Hz)", "noise_density_dps_per_rtHz", 12.6 / 3600),
+    ("noise_density", "0.21 deg/sqrt(h)", "noise_density_dps_per_rtHz", 0.21 / 60),
+    ("noise_density", "3.5 mdps/sqrt(Hz)", "noise_density_dps_per_rtHz", 0.0035),
+    ("bias_instability", "0.05 deg/h", "bias_instability_dps", 0.05 / 3600),
+    ("bias_instability", "3 arcsec/h", "bias_instability_dps", 3 / 3600 / 3600),
+    ("rate_random_walk", "0.1 (deg/h)/sqrt(h)", "rate_random_walk_dps_per_rts", 0.1 / 216000),
+    ("rate_random_walk", "0.1 deg/h/sqrt(h)", "rate_random_walk_dps_per_rts", 0.1 / 216000),
+    ("rate_random_walk", "0.1 deg/h^1.5", "rate_random_walk_dps_per_rts", 0.1 / 216000),
+    ("rate_random_walk", "2e-5 (deg/s)/sqrt(s)", "rate_random_walk_dps_per_rts", 2e-5),
+    ("rate_random_walk", "2e-5 (deg/s^2)/sqrt(Hz)", "rate_random_walk_dps_per_rts", 2e-5),
+    ("scale_factor_error", "50 ppm", "scale_factor_error_pct", 0.005),
+    ("scale_factor_error", "0.005 %", "scale_factor_error_pct", 0.005),
+    ("scale_factor_error", "0.005 percent", "scale_factor_error_pct", 0.005),
+    ("scale_factor_error", "1 %", "scale_factor_error_pct", 1.0),
+    ("accel_sensitivity", "1 (deg/h)/g", "accel_sensitivity_dps_per_g", 1 / 3600),
+    ("accel_sensitivity", "0.02 (deg/s)/g", "accel_sensitivity_dps_per_g", 0.02),
+    ("accel_sensitivity", "0.02 deg/s/g0", "accel_sensitivity_dps_per_g", 0.02),
+    ("accel_sensitivity", "1 deg/h/mg", "accel_sensitivity_dps_per_g", 1000 / 3600),
+    ("accel_sensitivity", "1 (deg/s)/(m/s^2)", "accel_sensitivity_dps_per_g", G0),
+    ("accel_sensitivity", "1 deg/s/(m/s**2)", "accel_sensitivity_dps_per_g", G0),
+    ("scale_factor", "10 mV/(deg/s)", "scale_factor_mV_per_dps", 10.0),
+    ("scale_factor", "0.01 V/(deg/s)", "scale_factor_mV_per_dps", 10.0),
+    ("scale_factor", "10 mV/dps", "scale_factor_mV_per_dps", 10.0),
+    ("scale_factor", "10 mV/(rad/s)", "scale_factor_mV_per_dps", 10.0 / RAD_DEG),
+]
+
+
+@pytest.mark.parametrize("field, text, gyro_field, expected", SPELLINGS)
+def test_unit_spellings(field, text, gyro_field, expected):
+    got_field, got = parse_quantity(field, text)
+    assert got_field == gyro_field
+    assert_allclose(got, expected, rtol=R)
+
+
+def test_every_quantity_field_has_spellings_and_a_valid_example():
+    fields = {f for f, *_ in SPELLINGS}
+    quantities = {k for k, f in DATASHEET_FIELDS.items() if f.dimension is not None}
+    assert fields == quantities
+    for key in quantities:
+        for example in DATASHEET_FIELDS[key].example.split("' or '"):
+            assert parse_quantity(key, example)[0] == DATASHEET_FIELDS[key].gyro_field or \
+                key == "bias"
+
+
+MINIMAL = {"name": "my FOG", "range": "490 deg/s", "bandwidth": "440 Hz", "bias": "0.5 deg/h",
+           "angle_random_walk": "0.012 deg/sqrt(h)", "scale_factor_error": "50 ppm"}
+
+
+def test_minimal_datasheet_and_defaults():
+    spec = spec_from_datasheet(MINIMAL)
+    assert spec.name == "my FOG"
+    assert_allclose([spec.range_dps, spec.bandwidth_Hz, spec.bias_dps,
+                     spec.noise_density_dps_per_rtHz, spec.scale_factor_error_pct],
+                    [490.0, 440.0, 0.5 / 3600, 0.0002, 0.005], rtol=R)
+    # the optional quantities default to 0; a bias given as a rate leaves bias_pct_span at 0
+    assert spec.bias_pct_span == spec.bias_instability_dps == 0.0
+    assert spec.rate_random_walk_dps_per_rts == spec.accel_sensitivity_dps_per_g == 0.0
+    assert spec.scale_factor_mV_per_dps == 0.0
+    # B in SI: the absolute bias, whatever the span convention
+    for conv in (sensors.Conventions(), sensors.Conventions(span="range")):
+        assert_allclose(sensors.bias_rps(spec, conv), 0.5 / 3600 * math.pi / 180, rtol=R)
+    # the same spec through resolve_gyro (a mapping) and with source / note text
+    assert resolve_gyro(MINIMAL) == spec
+    assert spec_from_datasheet({**MINIMAL, "source": "invented", "note": "x"}) == spec
+    # a percent-of-span bias fills bias_pct_span instead: 0.1 % of 2 x 490 deg/s
+    pct = spec_from_datasheet({**MINIMAL, "bias": "0.1 % of span"})
+    assert pct.bias_pct_span == 0.1 and pct.bias_dps == 0.0
+    assert_allclose(sensors.bias_rps(pct), 0.98 * math.pi / 180, rtol=R)
+
+
+BAD = {
+    "wrong dimension": ({"bias_instability": "0.05 deg"},
+                        "bias_instability: expected an angular rate such as '0.05 deg/h', got "
+                        "'0.05 deg' \\(dimension \\[angle\\]\\)"),
+    "wrong dimension ARW": ({"angle_random_walk": "0.012 deg/h"},
+                            "angle_random_walk: expected an angle random walk such as '0.012 "
+                            "deg/sqrt\\(h\\)', got '0.012 deg/h' \\(dimension \\[angle\\] / "
+                            "\\[time\\]\\)"),
+    "wrong dimension range": ({"range": "490 Hz"}, "range: expected an angular rate.*"
+                              "dimension 1 / \\[time\\]"),
+    "rate instead of RRW": ({"rate_random_walk": "0.1 deg/h"}, "rate_random_walk: expected"),
+    "percent bias without span": ({"bias": "0.1 %"}, "bias: .*needs the words: '0.1 % of span'"),
+    "rate of span": ({"bias": "0.5 deg/h of span"}, "bias: .*'0.1 % of span'"),
+    "bare number in a string": ({"range": "490"}, "range: expected .*got '490' "
+                                "\\(dimensionless\\)"),
+    "bare fraction": ({"scale_factor_error": "0.00005"}, "scale_factor_error: .*a bare number"),
+    "number": ({"range": 490}, "range: .*got the number 490 without a unit"),
+    "list": ({"bandwidth": [440, "Hz"]}, "bandwidth: .*got list"),
+    "null": ({"bias": None}, "bias: .*got NoneType"),
+    "bool": ({"bandwidth": True}, "bandwidth: .*got bool"),
+    "negative": ({"bias": "-0.5 deg/h"}, "bias: .*got '-0.5 deg/h': must be >= 0"),
+    "nan": ({"angle_random_walk": "nan deg/sqrt(h)"}, "angle_random_walk: .*must be finite"),
+    "inf": ({"range": "inf deg/s"}, "range: .*must be finite"),
+    "decimal comma": ({"range": "490,5 deg/s"}, "range: .*decimal comma"),
+    "sum": ({"range": "400 deg/s + 90 deg/s"}, "range: .*a sum"),
+    "no number": ({"range": "deg/s"}, "range: .*must start with a number"),
+    "unknown unit": ({"range": "490 dgr/s"}, "range: .*unknown unit 'dgr'"),
+    "bad expression": ({"range": "490 (deg/s"}, "range: .*not a unit expression"),
+    "number in unit": ({"range": "490 deg/s*2"}, "range: .*a number inside the unit"),
+    "zero range": ({"range": "0 deg/s"}, "range: .*must be > 0"),
+    "zero bandwidth": ({"bandwidth": "0 Hz"}, "bandwidth: .*must be > 0"),
+    "unknown field": ({"colour": "blue"}, "colour: unknown datasheet field; allowed: name, "
+                      "range"),
+    "both noise fields": ({"noise_density": "0.0002 deg/s/sqrt(Hz)"},
+                          "noise_density: give exactly one of angle_random_walk .* got both"),
+    "empty name": ({"name": " "}, "name: expected a non-empty string"),
+    "numeric name": ({"name": 3}, "name: expected a non-empty string"),
+    "source not text": ({"source": 1}, "source: expected free text"),
+}
+
+
+@pytest.mark.parametrize("case", sorted(BAD))
+def test_bad_values_name_the_field(case):
+    changes, message = BAD[case]
+    with pytest.raises(ValueError, match=message):
+        spec_from_datasheet({**MINIMAL, **changes})
+
+
+@pytest.mark.parametrize("field", ["name", "range", "bandwidth", "bias", "scale_factor_error"])
+def test_missing_required_field(field):
+    d = {k: v for k, v in MINIMAL.items() if k != field}
+    with pytest.raises(ValueError, match=f"{field}: missing field"):
+        spec_from_datasheet(d)
+
+
+def test_missing_noise():
+    d = {k: v for k, v in MINIMAL.items() if k != "angle_random_walk"}
+    with pytest.raises(ValueError, match="give exactly one of angle_random_walk .* got neither"):
+        spec_from_datasheet(d)
+
+
+def test_requirements_table():
+    req = {k: f.requirement for k, f in DATASHEET_FIELDS.items()}
+    assert [k for k, r in req.items() if r == "required"] == [
+        "name", "range", "bandwidth", "bias", "scale_factor_error"]
+    assert [k for k, r in req.items() if r.startswith("one of")] == list(datasheet.NOISE_FIELDS)
+    assert [k for k, r in req.items() if r == "optional"] == [
+        "bias_instability", "rate_random_walk", "accel_sensitivity", "scale_factor"]
+
+
+def test_parse_quantity_bad_field():
+    with pytest.raises(ValueError, match="field: 'name' is not a datasheet quantity"):
+        parse_quantity("name", "x")
+    with pytest.raises(ValueError, match="field: 'speed' is not"):
+        parse_quantity("speed", "1 deg/s")
+
+
+def test_format_detection():
+    assert is_datasheet(MINIMAL)
+    table1 = sensors.get_gyro("MEMS").as_dict()
+    assert not is_datasheet(table1)
+    assert not is_datasheet({"name": "x"}) and not is_datasheet([1, 2])
+    with pytest.raises(ValueError, match="mixes the datasheet format \\(range\\) and the Table 1"
+                                         " format \\(bias_pct_span\\)"):
+        is_datasheet({"range": "1 deg/s", "bias_pct_span": 0.1})
+    with pytest.raises(ValueError, match="mixes"):
+        resolve_gyro({"range": "1 deg/s", "bias_pct_span": 0.1})
+    with pytest.raises(ValueError, match="datasheet: must be a mapping"):
+        spec_from_datasheet([("name", "x")])
+
+
+# --------------------------------------------------------------------------- files
+
+def test_shipped_datasheets_load():
+    expected = {  # GyroSpec values typed from the files, converted by hand
+        "consumer_mems": dict(range_dps=2000.0, bandwidth_Hz=200.0, bias_dps=1.0,
+                              noise_density_dps_per_rtHz=0.005, bias_instability_dps=10 / 3600,
+                              rate_random_walk_dps_per_rts=0.0, scale_factor_error_pct=1.0,
+                              accel_sensitivity_dps_per_g=0.1, scale_factor_mV_per_dps=0.0),
+        "tactical_fog": dict(range_dps=490.0, bandwidth_Hz=440.0, bias_dps=0.5 / 3600,
+                             noise_density_dps_per_rtHz=0.012 / 60,
+                             bias_instability_dps=0.05 / 3600,
+                             rate_random_walk_dps_per_rts=0.02 / 216000,
+                             scale_factor_error_pct=0.005,
+                             accel_sensitivity_dps_per_g=1 / 3600, scale_factor_mV_per_dps=10.0),
+        "navigation_rlg": dict(range_dps=400.0, bandwidth_Hz=200.0, bias_dps=0.005 / 3600,
+                               noise_density_dps_per_rtHz=0.002 / 60,
+                               bias_instability_dps=0.002 / 3600,
+                               rate_random_walk_dps_per_rts=0.0, scale_factor_error_pct=5e-4,
+                               accel_sensitivity_dps_per_g=0.0, scale_factor_mV_per_dps=0.0),
+    }
+    assert set(expected) == set(datasheet.SHIPPED_DATASHEETS)
+    for name, values in expected.items():
+        path = datasheet.datasheet_path(name)
+        raw = json.loads(path.read_text())
+        assert "source" in raw and raw["source"].startswith("invented but typical of")
+        spec = load_datasheet(path)
+        assert load_spec(path) == spec == resolve_gyro(name) == resolve_gyro(str(path))
+        for field, value in values.items():
+            assert_allclose(getattr(spec, field), value, rtol=R, atol=0, err_msg=field)
+        assert spec.bias_pct_span == 0.0
+        # usable by the model and the closed forms
+        out = measure(spec, np.zeros((2, 100, 3)), 9.8, 1000.0, ErrorSources(), rng=1)
+        assert out.shape == (2, 100, 3) and np.all(np.isfinite(out))
+        assert closed_form.noise_angle_std_deg(spec, 60.0, 1000.0, sources=ErrorSources()) > 0
+
+
+def test_datasheet_path_unknown():
+    with pytest.raises(ValueError, match="name: unknown shipped datasheet 'fog'"):
+        datasheet.datasheet_path("fog")
+
+
+def test_resolve_gyro_unknown_name_lists_both_kinds():
+    with pytest.raises(ValueError, match="unknown gyro 'ring laser'.*MEMS, FOG, laser.*"
+                                         "consumer_mems, navigation_rlg, tactical_fog"):
+        resolve_gyro("ring laser")
+
+
+def test_old_format_files_still_load(tmp_path):
+    # the Table 1 format (numbers under unit-suffixed names), with and without a name
+    example = load_spec(str(resources.files("gyro_attitude").joinpath("data",
+                                                                       "example_gyro.json")))
+    assert example.name == "example_tactical" and example.range_dps == 500.0
+    p = tmp_path / "old.json"
+    fields = {k: v for k, v in sensors.get_gyro("FOG").as_dict().items() if k != "name"}
+    p.write_text(json.dumps(fields))
+    spec = load_spec(p)
+    assert spec.name == "old" and spec.range_dps == 150.0
+    # load_datasheet insists on the datasheet format
+    with pytest.raises(ValueError, match="old.json.*not a datasheet in printed units"):
+        load_datasheet(p)
+
+
+@pytest.mark.parametrize("content, match", [
+    ("{not json", "not valid JSON"),
+    (json.dumps({**MINIMAL, "range": "490 Hz"}), "range: expected an angular rate"),
+    (json.dumps({k: v for k, v in MINIMAL.items() if k != "bias"}), "bias: missing field"),
+])
+def test_bad_datasheet_files_name_the_file(tmp_path, content, match):
+    p = tmp_path / "sheet.json"
+    p.write_text(content)
+    for reader in (load_datasheet, load_spec):
+        with pytest.raises(ValueError, match=match) as exc:
+            reader(p)
+        assert "sheet.json" in str(exc.value)
+
+
+def test_missing_datasheet_file(tmp_path):
+    with pytest.raises(ValueError, match="cannot be read"):
+        load_datasheet(tmp_path / "nope.json")
+
+
+def test_one_registry_with_angle_as_a_dimension():
+    q = datasheet.UREG.Quantity("1 deg")
+    assert str(q.dimensionality) == "[angle]"
+    # g is standard gravity, not the gram
+    assert_allclose(datasheet.UREG.Quantity("1 g").to("m/s**2").magnitude, G0, rtol=R)
