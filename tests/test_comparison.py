@@ -1,21 +1,22 @@
-"""The published numbers as data, the comparison table and its status rule."""
+"""The comparison's rules, fits and choice: role, evidence, rounding, cross-validation, status.
 
-import csv
-import re
-from pathlib import Path
+References are typed by hand from the paper's printed numbers and Table 1, or built from
+constructed inputs whose answer is known.
+"""
+
+import math
+from dataclasses import replace
 
 import numpy as np
 import pytest
 from numpy.testing import assert_allclose
 
+from gyro_attitude import closed_form
 from gyro_attitude import comparison as cmp
-from gyro_attitude import discrepancies
-from gyro_attitude.published import load_published, published_value
+from gyro_attitude.sensors import Conventions, ErrorSources
 
-ROOT = Path(__file__).resolve().parents[1]
-
-# The ids and values issue 4 lists, typed independently of data/published.csv.
-ISSUE_IDS = {
+# The paper's numbers as printed in Section 4, typed independently of data/published.csv.
+PRINTED = {
     "fig05.mems.bias": -2.018, "fig05.mems.accel": -0.0168, "fig06.fog.bias": -1e-3,
     "fig07.laser.bias": -3.98e-6, "fig08.mems.scale": -0.4, "fig09.fog.scale": -0.0824,
     "fig10.laser.scale": -2.1e-4, "fig11.mems.total.m50": -0.2178,
@@ -26,133 +27,387 @@ ISSUE_IDS = {
     "fig16.laser.scale.m50": 0.001039, "fig16.laser.scale.p50": -0.001039,
     "fig17.mems.accel.a50": -0.08,
 }
-CLAIMS = {"claim.bias_orders", "claim.noise_orders", "claim.fig3_noise",
-          "claim.optical_bias_vs_noise", "claim.scale_one_order", "claim.three_axes"}
+H3 = cmp.hypothesis("H3 span as range + time scale")
+H4 = cmp.hypothesis("H4 roll axis only + H3")
+ROLL_ONLY = Conventions(span="range", disturbed_axes=(0,))
 
 
-def test_published_has_exactly_the_issue_ids_and_values():
-    rows = load_published()
-    ids = [r["id"] for r in rows]
-    assert len(ids) == len(set(ids))
-    assert set(ids) == set(ISSUE_IDS) | CLAIMS
-    for i, v in ISSUE_IDS.items():
-        assert published_value(i) == v
+def _num(id_="x", gyro="MEMS", source="scale_factor", rate=50.0, accel=0.0, value=-2.0,
+         low=-2.5, high=-1.5, t=10.0):
+    return cmp.Number(id_, gyro, source, rate, accel, t, value, low, high)
 
 
-def _numbers_in(sentence):
-    s = sentence.replace("·10^", "e").replace("10^-3", "1e-3").replace("−", "-")
-    return [float(x) for x in re.findall(r"-?\d+(?:\.\d+)?(?:e-?\d+)?", s)]
+# --------------------------------------------------------------------------- the numbers
+
+def test_paper_numbers_are_the_printed_ones_with_their_conditions():
+    nums = cmp.paper_numbers()
+    assert list(nums) == list(PRINTED)
+    for i, v in PRINTED.items():
+        assert nums[i].value == v
+        assert nums[i].t_s == 10.0
+    assert (nums["fig12.fog.total.m50"].rate_dps, nums["fig12.fog.total.m50"].accel_ms2) \
+        == (-50.0, 10.0)
+    assert (nums["fig14.mems.scale.p50"].rate_dps, nums["fig14.mems.scale.p50"].accel_ms2) \
+        == (50.0, 0.0)
+    assert (nums["fig17.mems.accel.a50"].rate_dps, nums["fig17.mems.accel.a50"].accel_ms2) \
+        == (0.0, 50.0)
+    assert nums["fig08.mems.scale"].rate_dps == 10.0
+    assert cmp.BIAS_IDS == ("fig05.mems.bias", "fig06.fog.bias", "fig07.laser.bias")
+    assert len(cmp.SCALE_IDS) == 9
 
 
-def test_each_published_value_appears_in_its_sentence():
-    # the sentence is the paper's; the value must be readable from it (sign included)
-    for r in load_published():
-        if r["value"] is None:
+def test_rounding_intervals_from_the_printed_digits():
+    # half a unit of the last printed digit either side, typed by hand
+    nums = cmp.paper_numbers()
+    hand = {"fig08.mems.scale": (-0.45, -0.35),            # "-0.4"
+            "fig14.mems.scale.m50": (1.5, 2.5),             # "2"
+            "fig06.fog.bias": (-1.5e-3, -0.5e-3),           # "-10^-3"
+            "fig07.laser.bias": (-3.985e-6, -3.975e-6),     # "-3.98·10^-6"
+            "fig11.mems.total.p50": (-4.02165, -4.02155),   # "-4.0216"
+            "fig10.laser.scale": (-2.15e-4, -2.05e-4)}      # "-2.1·10^-4"
+    for i, (lo, hi) in hand.items():
+        assert_allclose(nums[i].interval, (lo, hi), rtol=1e-12, atol=0)
+    assert_allclose(nums["fig14.mems.scale.m50"].half_width, 0.5, rtol=1e-12)
+
+
+def test_model_matches_hand_calculation_on_the_roll_axis_only():
+    nums = cmp.paper_numbers()
+    # MEMS bias 0.1 % of span = range 500 deg/s -> 0.5 deg/s; read at 0.4 x 10 s: -2 deg
+    assert_allclose(cmp.model_deg(nums["fig05.mems.bias"], ROLL_ONLY, 0.4), -2.0, rtol=1e-12)
+    # MEMS dK/K 1 % at 10 deg/s for 4 s: -0.4 deg
+    assert_allclose(cmp.model_deg(nums["fig08.mems.scale"], ROLL_ONLY, 0.4), -0.4, rtol=1e-12)
+    # FOG N = 0.0084 (deg/s)/sqrt(Hz): N sqrt(4 s) (1 + 0.02 %)
+    assert_allclose(cmp.model_noise_sigma_deg(nums["fig12.fog.total.p50"], ROLL_ONLY, 0.4),
+                    0.0084 * 2 * 1.0002, rtol=1e-12)
+    assert cmp.model_noise_sigma_deg(nums["fig08.mems.scale"], ROLL_ONLY, 0.4) == 0.0
+
+
+# --------------------------------------------------------------------------- rules
+
+def test_five_percent_rule_and_printed_digits():
+    assert cmp.within_rel_tol(-2.09, -2.0)            # 4.5 %
+    assert not cmp.within_rel_tol(-2.11, -2.0)        # 5.5 %
+    assert cmp.within_rel_tol(21.0, 20.0)             # exactly 5 %: inside (<=)
+    assert not cmp.within_rel_tol(float("nan"), 1.0)
+    assert not cmp.within_rel_tol(None, 1.0)
+    assert cmp.in_digits(-0.45, (-0.45, -0.35)) and cmp.in_digits(-0.35, (-0.45, -0.35))
+    assert not cmp.in_digits(-0.3499, (-0.45, -0.35))
+    assert not cmp.in_digits(float("inf"), (-1, 1))
+
+
+def test_noise_dominated_rule():
+    assert cmp.is_noise_dominated(1.0, 0.34)          # 3 sigma = 1.02 > 1
+    assert not cmp.is_noise_dominated(1.0, 0.33)      # 0.99 < 1
+    assert not cmp.is_noise_dominated(3.0, 1.0)       # exactly 3 sigma: not (strict)
+    assert cmp.is_noise_dominated(-1.0, 0.34)         # the sign does not matter
+    assert not cmp.is_noise_dominated(0.0, 0.0)       # no noise: never
+
+
+def test_mirror_duplicate_rule():
+    iv = (1.5, 2.5)                                   # "2"
+    assert cmp.is_mirror_duplicate(1.99, -1.99, -2.0, iv)
+    # the model is not odd in the rate to within the digits: not a duplicate
+    assert not cmp.is_mirror_duplicate(1.99 + 0.6, -1.99, -2.0, iv)
+    # the paper does not print it as minus its partner: it carries its own information
+    assert not cmp.is_mirror_duplicate(1.99, -1.99, -3.0, iv)
+    # boundary: |model sum| equal to the half width still counts
+    assert cmp.is_mirror_duplicate(1.5, -1.0, -2.0, iv)
+
+
+def test_noise_duplicate_rule():
+    iv = (-1.0425e-3, -1.0415e-3)                     # "-0.001042"
+    # laser-like: other terms 4e-6 deg, noise sigma 1.2e-5 deg -> allowance 3.65e-5
+    assert cmp.is_noise_duplicate(-1.042e-3, -1.039e-3, -1.0395e-3, -1.0356e-3, 1.2e-5, iv)
+    # MEMS-like: the bias moves the total by 2 deg against a noise of 0.007 deg
+    assert not cmp.is_noise_duplicate(-4.02, -2.0, -4.1, -1.99, 0.007, (-4.03, -4.01))
+    # the model says equal, the paper's two values are not
+    assert not cmp.is_noise_duplicate(-1.2e-3, -1.039e-3, -1.0395e-3, -1.0356e-3, 1.2e-5, iv)
+
+
+def test_evidence_on_constructed_numbers():
+    p = _num("s.p50", rate=50.0, value=-2.0, low=-2.5, high=-1.5)
+    m = _num("s.m50", rate=-50.0, value=2.0, low=1.5, high=2.5)
+    tot = _num("t.p50", source="all", rate=50.0, accel=10.0, value=-2.0, low=-2.05, high=-1.95)
+    noisy = _num("t.m50", source="all", rate=-50.0, accel=10.0, value=0.03, low=0.025,
+                 high=0.035)
+    nums = [p, m, tot, noisy]
+    partners = cmp.duplicate_partners(nums)
+    assert partners["s.m50"] == [("s.p50", "mirror")]
+    assert partners["s.p50"] == []                    # the positive one is the original
+    assert partners["t.p50"] == [("s.p50", "within noise")]
+    assert ("t.p50", "mirror") in partners["t.m50"] and ("s.m50", "within noise") \
+        in partners["t.m50"]
+    model = {"s.p50": -2.0, "s.m50": 2.0, "t.p50": -2.01, "t.m50": 0.02}
+    sigma = {"t.p50": 0.01, "t.m50": 0.01}
+    ev = cmp.classify_evidence(nums, model, sigma)
+    assert ev["s.p50"] == cmp.Evidence("independent")
+    assert ev["s.m50"] == cmp.Evidence("duplicate", "s.p50", "mirror")
+    assert ev["t.p50"] == cmp.Evidence("duplicate", "s.p50", "within noise")
+    # noise-dominated wins over duplicate
+    assert ev["t.m50"].kind == "noise-dominated"
+
+
+def test_evidence_of_the_papers_numbers_under_the_explanation():
+    ev = cmp.evaluate_hypothesis(H4)
+    kinds = {i: e.kind for i, e in ev.evidence.items()}
+    assert kinds["fig12.fog.total.m50"] == kinds["fig12.fog.total.p50"] == "noise-dominated"
+    for i in ("fig12.fog.total.m50", "fig12.fog.total.p50"):
+        # noise sigma 36-45 % of the value: 3 sigma exceeds it
+        assert 0.36 < ev.noise_sigma[i] / abs(ev.explained[i]) < 0.45
+    assert ev.evidence["fig13.laser.total.p50"].duplicate_of == "fig16.laser.scale.p50"
+    assert ev.evidence["fig13.laser.total.m50"].duplicate_of == "fig16.laser.scale.m50"
+    for f in ("fig14.mems", "fig15.fog", "fig16.laser"):
+        assert ev.evidence[f"{f}.scale.m50"] == cmp.Evidence("duplicate", f"{f}.scale.p50",
+                                                             "mirror")
+        assert kinds[f"{f}.scale.p50"] == "independent"
+    # Fig. 11's totals are not mirrors (the bias is even in the rate) nor noise copies
+    assert kinds["fig11.mems.total.m50"] == kinds["fig11.mems.total.p50"] == "independent"
+    assert ev.fitted == cmp.BIAS_IDS
+    assert len(ev.predicted) == 17 and len(ev.counted) == 10
+
+
+# --------------------------------------------------------------------------- the fit
+
+def _synthetic(conv, c_true, ids=None):
+    """The paper's experiments with values = closed form at c_true, printed to 7 digits."""
+    out = {}
+    for i, n in cmp.paper_numbers().items():
+        if ids is None or i in ids:
+            v = cmp.model_deg(n, conv, c_true)
+            half = 5e-7 * abs(v)
+            out[i] = replace(n, value=v, low=v - half, high=v + half)
+    return out
+
+
+def test_own_time_scale_recovers_a_known_c():
+    for i, n in _synthetic(H3.conventions, 0.37).items():
+        if n.sources.noise:
             continue
-        nums = _numbers_in(r["sentence"])
-        assert any(np.isclose(n, r["value"], rtol=1e-12) or np.isclose(-n, r["value"])
-                   and r["value"] > 0 for n in nums), (r["id"], nums)
+        # three-axis (nonlinear) closed forms included
+        assert_allclose(cmp.own_time_scale(n, H3.conventions), 0.37, rtol=1e-9)
+    n = cmp.paper_numbers()["fig08.mems.scale"]
+    assert math.isnan(cmp.own_time_scale(replace(n, value=+0.4), H3.conventions))
 
 
-def test_published_value_errors():
-    with pytest.raises(ValueError, match="unknown"):
-        published_value("fig99.x")
-    with pytest.raises(ValueError, match="qualitative"):
-        published_value("claim.three_axes")
+def test_fit_recovers_c_and_leaves_out_a_contradicting_number():
+    ids = cmp.BIAS_IDS + ("fig08.mems.scale", "fig11.mems.total.p50", "fig14.mems.scale.p50")
+    nums = _synthetic(H3.conventions, 0.37, ids)
+    fit = cmp.fit_time_scale(nums, H3.conventions)
+    assert_allclose(fit.time_scale, 0.37, rtol=1e-9)
+    assert fit.used == ids and fit.excluded == ()
+    assert_allclose(fit.spread, (0.37, 0.37), rtol=1e-9)
+    # one number ten times off: outside the consensus, the fit is unchanged
+    nums["fig08.mems.scale"] = replace(nums["fig08.mems.scale"],
+                                       value=10 * nums["fig08.mems.scale"].value)
+    fit = cmp.fit_time_scale(nums, H3.conventions)
+    assert fit.excluded == ("fig08.mems.scale",)
+    assert_allclose(fit.time_scale, 0.37, rtol=1e-9)
+    assert_allclose(fit.own["fig08.mems.scale"], 3.7, rtol=1e-9)
 
 
-def test_every_numeric_id_has_a_case():
-    assert set(cmp.CASES) == set(ISSUE_IDS)
-    assert cmp.CASES["fig12.fog.total.m50"].rate_dps == -50.0
-    assert cmp.CASES["fig17.mems.accel.a50"].accel_ms2 == 50.0
+def test_fit_errors():
+    with pytest.raises(ValueError, match="numbers"):
+        cmp.fit_time_scale({}, H3.conventions)
+    n = cmp.paper_numbers()["fig08.mems.scale"]
+    with pytest.raises(ValueError, match="sign"):
+        cmp.fit_time_scale([replace(n, value=0.4)], H3.conventions)
 
 
-@pytest.mark.parametrize("id_", [i for i in ISSUE_IDS if ".total." not in i])
-def test_deterministic_simulation_equals_closed_form(id_):
-    # noise off in these ids: the simulation of a constant rate is exact to rounding
-    sim = cmp.case_simulated_deg(id_)
-    assert_allclose(sim, cmp.case_closed_form_deg(id_), rtol=1e-9, atol=1e-12)
+def test_cross_validation_on_a_constructed_example_recovers_c():
+    c_true = 0.43
+    nums = _synthetic(H4.conventions, c_true)
+    ev = cmp.evaluate_hypothesis(H4, nums)
+    assert_allclose(ev.time_scale, c_true, rtol=1e-9)
+    fits, loo = cmp.cross_validation(ev)
+    assert [(f.fitted_on, f.predicts) for f in fits] == [("bias", "scale_factor"),
+                                                         ("scale_factor", "bias")]
+    for f in fits:
+        assert_allclose(f.fit.time_scale, c_true, rtol=1e-9)
+        assert f.hits == f.hits_in_digits == len(f.predicted_ids) > 0
+    assert_allclose(list(loo.time_scale.values()), c_true, rtol=1e-9)
+    assert loo.rms_log_error < 1e-9
+    assert loo.hits == len(loo.ids)
 
 
-def test_status_rule():
-    assert cmp.status_of(-2.0, -2.09) == "reproduced"            # 4.5 %
-    assert cmp.status_of(-2.0, -2.11) == "not reproduced"        # 5.5 %
-    assert cmp.status_of(-2.0, -10.0, explained=-1.95) == "explained"
-    assert cmp.status_of(-2.0, -10.0, explained=-1.8) == "not reproduced"
-    # noise-dominated: sigma 1 >= |deterministic| 0.1, published inside +-3 sigma
-    assert cmp.status_of(2.5, 0.0, deterministic=0.1, noise_sigma=1.0) == "reproduced"
-    assert cmp.status_of(3.5, 0.0, deterministic=0.1, noise_sigma=1.0) == "not reproduced"
-    # not noise-dominated: the band does not apply
-    assert cmp.status_of(2.5, 0.0, deterministic=2.0, noise_sigma=1.0) == "not reproduced"
+def test_cross_validation_of_the_papers_numbers():
+    # the bias and the scale-factor numbers, fitted apart, agree on c
+    fits, loo = cmp.cross_validation(cmp.evaluate_hypothesis(H3))
+    on_bias, on_scale = fits
+    assert_allclose(on_bias.fit.time_scale, 0.39826, rtol=2e-5)
+    assert on_scale.fit.excluded == ("fig09.fog.scale",)
+    assert on_scale.fit.used == ("fig08.mems.scale", "fig10.laser.scale",
+                                 "fig14.mems.scale.p50", "fig15.fog.scale.p50",
+                                 "fig16.laser.scale.p50")
+    # geometric mean of the own c 0.4, 0.4038, 0.4, 0.4, 0.3996 (linear in t), by hand
+    hand = math.exp(np.mean(np.log([0.4, 0.42 / 1.04, 0.4, 0.4, 1.039 / 2.6])))
+    assert_allclose(on_scale.fit.time_scale, hand, rtol=1e-9)
+    assert on_bias.hits == 5 and on_scale.hits == 3
+    lo, hi = loo.spread
+    assert 0.39 < lo < hi < 0.41
+    with pytest.raises(ValueError, match="groups"):
+        cmp.cross_validation(cmp.evaluate_hypothesis(H3), ("bias",))
+    with pytest.raises(ValueError, match="groups"):
+        cmp.cross_validation(cmp.evaluate_hypothesis(H3), ("bias", "noise"))
+    fits0, loo0 = cmp.cross_validation(cmp.evaluate_hypothesis(cmp.HYPOTHESES[0]))
+    assert fits0 == [] and set(loo0.time_scale.values()) == {1.0}
 
 
-def test_time_scale_fit_recovers_a_planted_factor():
-    conv = cmp.Conventions(span="range")
-    planted = {i: cmp.case_closed_form_deg(i, conv, 0.37 * cmp.PAPER_DURATION_S)
-               for i in cmp.BIAS_IDS}
-    assert_allclose(cmp.fit_time_scale(planted, conv, cmp.BIAS_IDS), 0.37, rtol=1e-9)
+# --------------------------------------------------------------------------- the choice
+
+def test_choice_breaks_a_tie_by_leave_one_out():
+    calls = []
+
+    def loo(n):
+        calls.append(n)
+        return {"A": 0.2, "B": 0.1}[n]
+    ch = cmp.choose_hypothesis({"A": 3, "B": 3, "C": 1}, {"A": 1, "B": 1, "C": 0}, loo)
+    assert ch.winner == "B" and ch.decided_by == "leave-one-out error"
+    assert ch.tied == ("A", "B") and ch.ranking == ("B", "A", "C")
+    assert sorted(calls) == ["A", "B"]                # only the tied ones are evaluated
 
 
-def test_hypothesis_lookup():
-    assert cmp.hypothesis("H0 face value").fit_time_scale is False
-    with pytest.raises(ValueError, match="explanation"):
+def test_choice_prefers_fewer_free_factors_then_reports_a_complete_tie():
+    ch = cmp.choose_hypothesis({"A": 3, "B": 3}, {"A": 1, "B": 0}, {})
+    assert ch.winner == "B" and ch.decided_by == "free factors" and ch.loo_error == {}
+    ch = cmp.choose_hypothesis({"A": 3, "B": 3}, {"A": 1, "B": 1}, {"A": 0.5, "B": 0.5})
+    assert ch.winner == "A" and ch.decided_by == "tie"
+    ch = cmp.choose_hypothesis({"A": 2, "B": 3}, {"A": 0, "B": 1}, {})
+    assert ch.winner == "B" and ch.decided_by == "hits" and ch.tied == ("B",)
+    with pytest.raises(ValueError, match="hits"):
+        cmp.choose_hypothesis({}, {}, {})
+
+
+def test_explanation_is_chosen_by_the_criterion_and_draws_its_closed_form():
+    e = cmp.explanation()
+    assert e is cmp.explanation()                     # cached
+    ch = e.choice
+    # H3 and H4 tie on hits with one free factor each; leave-one-out decides
+    assert set(ch.tied) == {H3.name, H4.name}
+    assert ch.decided_by == "leave-one-out error"
+    assert ch.winner == min(ch.loo_error, key=ch.loo_error.get) == e.hypothesis.name
+    assert e.criterion == cmp.CHOICE_CRITERION
+    ev = cmp.evaluate_hypothesis(e.hypothesis)
+    assert e.time_scale == ev.time_scale
+    n = cmp.paper_numbers()["fig11.mems.total.p50"]
+    curve = e.error_deg(n.gyro, n.rate_dps, n.accel_ms2, [0.0, 5.0, 10.0], n.sources)
+    assert curve.shape == (3,)
+    assert_allclose(curve[-1], ev.explained[n.id], rtol=1e-12)
+    assert curve[0] == 0.0
+    exact = closed_form.exact_constant_error_deg("MEMS", 50.0, 10.0, [e.time_scale * 5.0],
+                                                 ErrorSources(noise=False), e.conventions)
+    assert_allclose(curve[1], exact[0, 0], rtol=1e-12)
+    assert e.error_deg("MEMS", 50.0, 10.0, 10.0).shape == (1,)
+    sig = e.noise_sigma_deg("FOG", [10.0], 1000.0, ErrorSources())
+    # sqrt(c t) mapping: N sqrt(c 10 s) (1 + k)
+    assert_allclose(sig, 0.0084 * np.sqrt(e.time_scale * 10) * 1.0002, rtol=1e-12)
+    assert_allclose(e.noise_sigma_deg("FOG", [0.0, 10.0], sources=ErrorSources.only("bias")),
+                    0.0)
+    with pytest.raises(ValueError, match="t_s"):
+        e.error_deg("MEMS", 0.0, 0.0, np.zeros((2, 2)))
+    with pytest.raises(ValueError, match="t_s"):
+        e.noise_sigma_deg("MEMS", np.zeros((2, 2)))
+    with pytest.raises(ValueError, match="fs_hz"):
+        e.noise_sigma_deg("MEMS", [1.0], 0.0)
+
+
+def test_evaluations_count_hits_twice():
+    evs = {e.hypothesis.name: e for e in cmp.evaluations()}
+    for h in (H3, H4):
+        e = evs[h.name]
+        assert (e.hits, e.hits_in_digits, len(e.counted)) == (6, 4, 10)
+        assert e.n_within == 16 and e.n_predictions_within == 13
+    assert evs["H0 face value"].hits == 0 and evs["H0 face value"].time_scale == 1.0
+    with pytest.raises(ValueError, match="hypothesis"):
         cmp.hypothesis("H9")
+    with pytest.raises(ValueError, match="fs_hz"):
+        cmp.evaluate_hypothesis(H3, fs_hz=-1.0)
 
 
-def _read_table():
-    path = ROOT / "results" / "comparison.csv"
-    if not path.exists():
-        pytest.skip("results/comparison.csv not generated yet (make figures)")
-    with open(path, newline="") as f:
-        return list(csv.DictReader(f))
+# --------------------------------------------------------------------------- status
+
+def test_status_rule_each_branch():
+    assert cmp.status_of(-2.0, -2.09) == "reproduced"              # 4.5 %
+    assert cmp.status_of(20.0, 21.0) == "reproduced"               # exactly 5 %
+    assert cmp.status_of(-2.0, -2.11) == "not reproduced"          # 5.5 %
+    assert cmp.status_of(-2.0, -10.0, explained=-1.95) == "explained"
+    assert cmp.status_of(-2.0, -10.0, explained=-1.85) == "not reproduced"
+    assert cmp.status_of(-2.0, -10.0, explained=float("nan")) == "not reproduced"
+    # noise-dominated at face value (2 < 3 x 1): the 3-sigma band, edge included
+    assert cmp.status_of(5.0, 100.0, deterministic=2.0, noise_sigma=1.0) == "reproduced"
+    assert cmp.status_of(5.01, 100.0, deterministic=2.0, noise_sigma=1.0) == "not reproduced"
+    # not noise-dominated (3 = 3 x 1): no band
+    assert cmp.status_of(5.0, 100.0, deterministic=3.0, noise_sigma=1.0) == "not reproduced"
+    # noise-dominated under the explanation
+    assert cmp.status_of(0.5, 100.0, explained=0.1, explained_sigma=0.2) == "explained"
+    assert cmp.status_of(0.8, 100.0, explained=0.1, explained_sigma=0.2) == "not reproduced"
+    assert cmp.status_of(-2.0, None, explained=-2.0) == cmp.NOT_RUN
+    assert cmp.status_of(-2.0, float("nan")) == cmp.NOT_RUN
 
 
-def test_committed_table_has_every_id_and_follows_the_rule():
-    rows = _read_table()
-    assert [r["id"] for r in rows] == [r["id"] for r in load_published()]
-    assert list(rows[0]) == list(cmp.TABLE_COLUMNS)
-    for r in rows:
-        if r["id"] in cmp.CASES:
-            pub, rep = float(r["published"]), float(r["reproduced"])
-            exp = float(r["explained"]) if r["explained"] else None
-            det = cmp.case_closed_form_deg(r["id"])
-            sig = cmp.case_noise_sigma_deg(r["id"])
-            assert r["status"] == cmp.status_of(pub, rep, exp, det, sig), r["id"]
-            assert_allclose(float(r["ratio"]), pub / rep, rtol=1e-8)
-            assert r["note"]
-        else:
-            assert r["status"] in ("holds", "partly", "does not hold", "not evaluated")
+def test_table_rows_not_run_and_run():
+    nums = cmp.paper_numbers()
+    face = {i: cmp.model_deg(n, Conventions()) for i, n in nums.items()}
+    rows = {r.id: r for r in cmp.build_table({})}
+    assert all(r.status == cmp.NOT_RUN and r.ratio is None for r in rows.values())
+    part = dict(face)
+    part.pop("fig09.fog.scale")
+    rows = {r.id: r for r in cmp.build_table(part)}
+    assert rows["fig09.fog.scale"].status == cmp.NOT_RUN
+    assert rows["fig08.mems.scale"].status == "explained"
+    assert rows["fig05.mems.accel"].status == "not reproduced"
+    r = rows["fig13.laser.total.p50"]
+    assert (r.role, r.evidence, r.duplicate_of, r.duplicate_relation) == \
+        ("predicted", "duplicate", "fig16.laser.scale.p50", "within noise")
+    assert rows["fig08.mems.scale"].counted and not rows["fig05.mems.bias"].counted
+    assert_allclose(rows["fig08.mems.scale"].ratio, 0.4, rtol=1e-12)   # -0.4 / -1
+    # a reproduced value equal to the published one is reproduced
+    rows = {r.id: r for r in cmp.build_table({"fig08.mems.scale": -0.4})}
+    assert rows["fig08.mems.scale"].status == "reproduced"
 
 
-def test_committed_deterministic_rows_equal_closed_forms():
-    rows = {r["id"]: r for r in _read_table()}
-    h = cmp.hypothesis("H3 span as range + time scale")
-    c = cmp.evaluate_hypothesis(h)["time_scale"]
-    explained = discrepancies.explained_values(h, c)
-    for i, case in cmp.CASES.items():
-        if not case.sources.noise:
-            # written with 10 significant digits
-            assert_allclose(float(rows[i]["reproduced"]), cmp.case_closed_form_deg(i),
-                            rtol=1e-9)
-        if rows[i]["explained"]:
-            assert_allclose(float(rows[i]["explained"]), explained[i], rtol=1e-9)
+# --------------------------------------------------------------------------- claims
 
-
-def test_claim_verdicts_follow_the_numbers():
-    base = {"fig05.mems.bias": -1.0, "fig06.fog.bias": -1e-3, "fig07.laser.bias": -1e-6,
+def _claim_values():
+    return {"fig05.mems.bias": -2.0, "fig06.fog.bias": -2e-3, "fig07.laser.bias": -2e-6,
             "fig05.mems.noise.sigma_closed_form": 1e-2,
             "fig06.fog.noise.sigma_closed_form": 2e-2,
-            "fig07.laser.noise.sigma_closed_form": 1e-5,
-            "fig03.mems.deviation_std": 1.0, "fig03.fog.deviation_std": 0.5,
-            "fig03.laser.deviation_std": 0.01, "fig12.fog.total.p50": -0.2,
-            "fig13.laser.total.p50": -1e-4, "three_axes.max_ratio": 1.1}
-    v = cmp.claim_verdicts(base)
-    assert v["claim.bias_orders"][0] == "holds"
-    assert v["claim.noise_orders"][0] == "holds"
-    assert v["claim.fig3_noise"][0] == "holds"
-    assert v["claim.three_axes"][0] == "holds"
-    v = cmp.claim_verdicts({**base, "fig03.fog.deviation_std": 2.0,
-                            "fig06.fog.bias": -1e-1, "three_axes.max_ratio": 5.0})
-    assert v["claim.fig3_noise"][0] == "partly"
-    assert v["claim.bias_orders"][0] == "does not hold"   # 1 and 5 orders
-    assert v["claim.three_axes"][0] == "does not hold"
+            "fig07.laser.noise.sigma_closed_form": 2e-5,
+            "fig03.mems.deviation_std": 0.1, "fig03.fog.deviation_std": 0.2,
+            "fig03.laser.deviation_std": 1e-4,
+            "fig12.fog.total.p50": -0.2, "fig13.laser.total.p50": -1e-3,
+            "fig12.fog.total.m50": 5.0, "three_axes.max_ratio": 1.3,
+            "three_axes.mems.no_noise.10dps.rotation_ratio": 1.0}
+
+
+def test_claim_verdicts_from_constructed_values():
+    v = cmp.claim_verdicts(_claim_values())
+    assert list(v) == ["claim.bias_orders", "claim.noise_orders", "claim.fig3_noise",
+                       "claim.optical_bias_vs_noise", "claim.scale_one_order",
+                       "claim.three_axes"]
+    assert v["claim.bias_orders"].status == "holds"
+    assert_allclose(v["claim.bias_orders"].numbers["mems_over_fog"], 3.0, rtol=1e-12)
+    assert v["claim.noise_orders"].status == "holds"         # 0.3 apart, 3 below
+    assert v["claim.fig3_noise"].status == "partly"          # FOG noisier than MEMS
+    assert v["claim.fig3_noise"].numbers["fog_density"] == 0.0084   # Table 1
+    assert v["claim.optical_bias_vs_noise"].status == "holds"
+    # FOG: 0.2 over max(2e-3, 2e-2) = 1 order; laser: 1e-3 over 2e-5 = 1.7 orders
+    sc = v["claim.scale_one_order"]
+    assert_allclose(sc.numbers["fog_orders"], 1.0, rtol=1e-12)
+    assert_allclose(sc.numbers["laser_orders"], math.log10(50), rtol=1e-12)
+    assert sc.status == "partly"
+    assert v["claim.three_axes"].status == "holds"
+    assert v["claim.three_axes"].numbers["rotation_ratio"] == 1.0
+
+
+def test_claim_verdicts_with_missing_inputs_are_not_evaluated():
+    vals = _claim_values()
+    vals.pop("fig06.fog.bias")
+    vals["three_axes.max_ratio"] = 2.0
+    v = cmp.claim_verdicts(vals)
+    assert v["claim.bias_orders"].status == "not evaluated"
+    assert v["claim.bias_orders"].missing == ("fig06.fog.bias",)
+    assert v["claim.three_axes"].status == "partly"
+    v = cmp.claim_verdicts({"three_axes.max_ratio": 4.0})
+    assert v["claim.three_axes"].status == "does not hold"
+    assert "rotation_ratio" not in v["claim.three_axes"].numbers
+    assert v["claim.noise_orders"].status == "not evaluated"

@@ -1,135 +1,478 @@
-"""Every number the paper quotes, its experiment, and the verdict rule of the comparison table.
+"""The comparison with the paper: hypotheses about its unstated set-up, the rules, the table.
 
-Each published id (data/published.csv) names one experiment: a gyro, a constant roll rate, an
-acceleration and the error sources on, read at t = 10 s. This module knows that mapping, can
-compute any id's value under any conventions (by simulation or by the exact closed form), fits
-and tests hypotheses about the paper's unstated set-up, and turns the numbers into the
-comparison table's status by a fixed rule.
+Every number the paper quotes (gyro_attitude.paper, data/published.csv) is one experiment: a
+gyro, a constant roll rate, an acceleration, the error sources on, read at t_s. Its noise-free
+value has an exact closed form (closed_form.exact_constant_error_deg, the paper's Eqs. 1-29 for a
+constant rate) and its noise a closed-form standard deviation (closed_form.noise_angle_std_deg).
+This module tests explanations of the paper's numbers against those closed forms, classifies
+each number as fitted or predicted and as independent evidence or not, cross-validates the one
+free factor, chooses the explanation by a stated criterion, and computes the comparison table.
+It computes only; the prose, tables and plots are in gyro_attitude.report.comparison.
+
+The rules (each a function below, each with its threshold as a module constant)
+------------------------------------------------------------------------------------
+role
+    ``fitted`` when the number was used to fit the explanation's free factor, else
+    ``predicted``.
+evidence
+    ``noise-dominated`` when its deterministic part is smaller than NOISE_BAND_SIGMA (3) noise
+    sigmas at the time read, under the explanation (is_noise_dominated); else ``duplicate``
+    when it follows from another number of the table: a mirror (same gyro, sources and
+    acceleration, the rate negated) that the model makes minus its partner to within its
+    printed digits and the paper prints as minus its partner (is_mirror_duplicate), or a total
+    equal to a single-source number at the same rate within its noise (is_noise_duplicate);
+    else ``independent``.
+hit
+    Within REL_TOL (5 %) of the published value (within_rel_tol), and, separately, inside the
+    interval the printed digits allow (in_digits; paper.printed_interval).
+status
+    status_of: "reproduced" at face value (within 5 %, or inside the 3-sigma band of a
+    noise-dominated value), "explained" under the explanation only, "not reproduced", or
+    NOT_RUN when the figure notebook's row is missing or was not run under the paper's
+    conditions.
 
 API
 ---
-CASES
-    id -> Case(gyro, rate_dps, accel_ms2, sources, figure).
-REL_TOL, NOISE_BAND_SIGMA
-    The rule's thresholds: 5 % at face value; the +-3 sigma noise band for noise-dominated values.
-case_closed_form_deg, case_simulated_deg, case_noise_sigma_deg
-    One id's value: exact noise-free closed form, full simulation (one seeded run), noise std.
-Hypothesis, HYPOTHESES, hypothesis, fit_time_scale, evaluate_hypothesis
-    Explanations of the paper's numbers, with free factors fitted on some ids and predicted on
-    the others.
-status_of
-    The status of a numeric row from its published, reproduced and explained values.
-claim_verdicts
-    The paper's qualitative claims, judged from reproduced numbers.
-build_table
-    The rows of results/comparison.csv.
+REL_TOL, NOISE_BAND_SIGMA, ROLES, EVIDENCE, STATUSES, NOT_RUN, CHOICE_CRITERION
+    The thresholds, the labels, the rule that chooses an explanation.
+Number, paper_numbers, BIAS_IDS, SCALE_IDS
+    A published number as the comparison needs it (conditions, value, printed interval).
+model_deg, model_noise_sigma_deg
+    Its closed-form noise-free value and noise std under conventions and a time scale c.
+within_rel_tol, in_digits, is_noise_dominated, is_mirror_duplicate, is_noise_duplicate,
+duplicate_partners, Evidence, classify_evidence
+    The rules.
+Fit, own_time_scale, fit_time_scale
+    The free factor c of one number alone, and fitted on a set of numbers.
+Hypothesis, HYPOTHESES, hypothesis
+    The explanations tested.
+Evaluation, evaluate_hypothesis, evaluations
+    One hypothesis against every number: fit, explained values, roles, evidence, hits.
+LeaveOneOut, leave_one_out, CrossFit, cross_validation
+    The free factor fitted on part of the numbers, predicting the rest.
+Choice, choose_hypothesis, Explanation, explanation
+    The chosen explanation and its curves (for the figure notebooks).
+status_of, ClaimVerdict, claim_verdicts, CLAIM_STATUSES, TableRow, build_table
+    The comparison table's verdicts; the claims' rules use ORDERS_TOL, COMPARABLE_ORDERS,
+    THREE_AXES_HOLDS and THREE_AXES_PARTLY.
 """
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
-from typing import Mapping, Sequence
+from functools import lru_cache
+from typing import Callable, Mapping, Sequence
 
 import numpy as np
 
-from . import closed_form
-from .experiment import DEFAULT_FS_HZ, constant_profile, run_options, simulate
-from .published import load_published
-from .sensors import Conventions, ErrorSources
+from . import closed_form, paper
+from ._validate import check_positive
+from .experiment import SimOptions
+from .sensors import Conventions, ErrorSources, GyroSpec, get_gyro
 
-__all__ = ["Case", "CASES", "REL_TOL", "NOISE_BAND_SIGMA", "PAPER_DURATION_S",
-           "case_closed_form_deg", "case_simulated_deg", "case_noise_sigma_deg", "Hypothesis",
-           "HYPOTHESES", "hypothesis", "fit_time_scale", "evaluate_hypothesis", "status_of",
-           "claim_verdicts", "build_table", "TABLE_COLUMNS"]
+__all__ = ["REL_TOL", "NOISE_BAND_SIGMA", "ROLES", "EVIDENCE", "STATUSES", "NOT_RUN",
+           "CHOICE_CRITERION", "Number", "paper_numbers", "BIAS_IDS", "SCALE_IDS", "model_deg",
+           "model_noise_sigma_deg", "within_rel_tol", "in_digits", "is_noise_dominated",
+           "is_mirror_duplicate", "is_noise_duplicate", "duplicate_partners", "Evidence",
+           "classify_evidence", "Fit", "own_time_scale", "fit_time_scale", "Hypothesis",
+           "HYPOTHESES", "hypothesis", "Evaluation", "evaluate_hypothesis", "evaluations",
+           "LeaveOneOut", "leave_one_out", "CrossFit", "cross_validation", "Choice",
+           "choose_hypothesis", "Explanation", "explanation", "status_of", "ClaimVerdict",
+           "claim_verdicts", "TableRow", "build_table", "CLAIM_STATUSES"]
 
-REL_TOL = 0.05           # "reproduced": within 5 % of the published value (issue 4)
-NOISE_BAND_SIGMA = 3.0   # noise-dominated values: inside +-3 sigma of the deterministic part
-PAPER_DURATION_S = 10.0  # "after 10 s", every quoted roll error
-TABLE_COLUMNS = ("id", "figure", "gyro", "quantity", "unit", "published", "reproduced", "ratio",
-                 "explained", "status", "note")
+REL_TOL = 0.05            # the 5 % rule
+NOISE_BAND_SIGMA = 3.0    # noise-dominated below 3 sigma; reproduced inside +-3 sigma
+ROLES = ("fitted", "predicted")
+EVIDENCE = ("independent", "duplicate", "noise-dominated")
+NOT_RUN = "not run under the paper's conditions"
+STATUSES = ("reproduced", "explained", "not reproduced", NOT_RUN)
+CLAIM_STATUSES = ("holds", "partly", "does not hold", "not evaluated")
+CHOICE_CRITERION = ("most independent, not noise-dominated predictions within 5 %; between "
+                    "hypotheses tied on that, fewer free factors; then the smaller "
+                    "leave-one-out RMS log error")
+_FS_HZ = SimOptions().fs_hz
+_FIT_RTOL = 1e-12          # fixed-point stop: relative step of c
+_FIT_MAX_ITER = 60
+_LOO_TIE_RTOL = 1e-9       # leave-one-out errors closer than this tie
+
+
+# --------------------------------------------------------------------------- numbers
+
+@dataclass(frozen=True)
+class Number:
+    """One published number, as the comparison uses it.
+
+    Attributes
+    ----------
+    id : str
+    gyro : str
+        Table 1 name.
+    source : str
+        paper.SOURCE_TAGS key ("bias", "accel", "scale_factor", "all").
+    rate_dps, accel_ms2 : float
+        The experiment's constant roll rate and acceleration.
+    t_s : float
+        Read time.
+    value : float
+        The published value, deg.
+    low, high : float
+        The interval its printed digits allow (paper.printed_interval), deg.
+    """
+
+    id: str
+    gyro: str
+    source: str
+    rate_dps: float
+    accel_ms2: float
+    t_s: float
+    value: float
+    low: float
+    high: float
+
+    @property
+    def sources(self) -> ErrorSources:
+        """The error sources on in the experiment."""
+        return ErrorSources() if self.source == "all" else ErrorSources.only(self.source)
+
+    @property
+    def interval(self) -> tuple[float, float]:
+        return (self.low, self.high)
+
+    @property
+    def half_width(self) -> float:
+        """Half the printed-digits interval: the rounding allowance of the value, deg."""
+        return (self.high - self.low) / 2
+
+
+@lru_cache(maxsize=1)
+def _paper_numbers() -> tuple:
+    out = []
+    for p in paper.published().values():
+        low, high = p.interval
+        out.append(Number(p.id, p.gyro, p.source, float(p.rate_dps), float(p.accel_ms2),
+                          float(p.t_s), float(p.value), low, high))
+    return tuple(out)
+
+
+def paper_numbers() -> dict[str, Number]:
+    """Every number the paper quotes, keyed by id, in data/published.csv order."""
+    return {n.id: n for n in _paper_numbers()}
+
+
+BIAS_IDS = tuple(n.id for n in _paper_numbers() if n.source == "bias")
+SCALE_IDS = tuple(n.id for n in _paper_numbers() if n.source == "scale_factor")
+
+
+def _as_numbers(numbers) -> dict[str, Number]:
+    if numbers is None:
+        return paper_numbers()
+    if isinstance(numbers, Mapping):
+        return dict(numbers)
+    return {n.id: n for n in numbers}
+
+
+@lru_cache(maxsize=None)
+def _spec(name: str) -> GyroSpec:
+    return get_gyro(name)
+
+
+def model_deg(number: Number, conventions: Conventions = Conventions(),
+              time_scale: float = 1.0) -> float:
+    """Exact noise-free roll error of a number's experiment read at time_scale x t_s, deg."""
+    s = number.sources
+    src = ErrorSources(bias=s.bias, accel=s.accel, noise=False, scale_factor=s.scale_factor)
+    return float(closed_form.exact_constant_error_deg(
+        _spec(number.gyro), number.rate_dps, number.accel_ms2, [time_scale * number.t_s], src,
+        conventions)[-1, 0])
+
+
+def model_noise_sigma_deg(number: Number, conventions: Conventions = Conventions(),
+                          time_scale: float = 1.0, fs_hz: float = _FS_HZ) -> float:
+    """Closed-form noise std of a number's roll error at time_scale x t_s, deg (0 if off)."""
+    if not number.sources.noise:
+        return 0.0
+    return float(closed_form.noise_angle_std_deg(_spec(number.gyro), time_scale * number.t_s, fs_hz,
+                                                 conventions,
+                                                 scale_factor=number.sources.scale_factor))
+
+
+# --------------------------------------------------------------------------- rules
+
+def within_rel_tol(value: float, published: float, rel_tol: float = REL_TOL) -> bool:
+    """The 5 % rule: |value - published| <= rel_tol |published| (False for non-finite)."""
+    if value is None or not np.isfinite(value):
+        return False
+    return bool(abs(value - published) <= rel_tol * abs(published))
+
+
+def in_digits(value: float, interval: tuple[float, float]) -> bool:
+    """True when value lies in the printed-digits interval (low, high), ends included."""
+    if value is None or not np.isfinite(value):
+        return False
+    return bool(interval[0] <= value <= interval[1])
+
+
+def is_noise_dominated(deterministic_deg: float, noise_sigma_deg: float) -> bool:
+    """True when |deterministic part| < NOISE_BAND_SIGMA x noise sigma (and sigma > 0)."""
+    return bool(noise_sigma_deg > 0
+                and abs(deterministic_deg) < NOISE_BAND_SIGMA * noise_sigma_deg)
+
+
+def is_mirror_duplicate(model_value_deg: float, partner_model_deg: float,
+                        partner_published: float, interval: tuple[float, float]) -> bool:
+    """Whether a number follows from its mirror partner (the same experiment, rate negated).
+
+    True when the model makes it minus the partner to within its printed digits,
+    |model + partner model| <= half the interval, and the paper prints it as minus the partner:
+    -partner_published lies in its interval.
+    """
+    half = (interval[1] - interval[0]) / 2
+    return bool(abs(model_value_deg + partner_model_deg) <= half
+                and in_digits(-partner_published, interval))
+
+
+def is_noise_duplicate(published: float, partner_published: float, model_value_deg: float,
+                       partner_model_deg: float, noise_sigma_deg: float,
+                       interval: tuple[float, float]) -> bool:
+    """Whether a total follows from a single-source number at the same rate, within its noise.
+
+    The allowance is NOISE_BAND_SIGMA noise sigmas plus half the printed-digits interval. True
+    when the model's other terms move the total less than the allowance,
+    |model - partner model| <= allowance, and the paper's two values differ by less than it,
+    |published - partner published| <= allowance.
+    """
+    allow = NOISE_BAND_SIGMA * noise_sigma_deg + (interval[1] - interval[0]) / 2
+    return bool(abs(model_value_deg - partner_model_deg) <= allow
+                and abs(published - partner_published) <= allow)
+
+
+def duplicate_partners(numbers) -> dict[str, list[tuple[str, str]]]:
+    """The numbers each number could follow from, by the structure of the experiments.
+
+    A number with a negative rate has its mirror (same gyro, sources, acceleration and read
+    time, positive rate) as a "mirror" partner; a total ("all" sources) has every single-source
+    number of the same gyro at the same rate and read time as a "within noise" partner.
+
+    Returns
+    -------
+    dict id -> list of (partner id, relation)
+    """
+    nums = _as_numbers(numbers)
+    out: dict[str, list] = {}
+    for b in nums.values():
+        cand = []
+        for a in nums.values():
+            if a.id == b.id or a.gyro != b.gyro or a.t_s != b.t_s:
+                continue
+            if (b.rate_dps < 0 and a.rate_dps == -b.rate_dps and a.source == b.source
+                    and a.accel_ms2 == b.accel_ms2):
+                cand.append((a.id, "mirror"))
+            elif (b.source == "all" and a.source not in ("all", "noise")
+                    and a.rate_dps == b.rate_dps):
+                cand.append((a.id, "within noise"))
+        out[b.id] = cand
+    return out
 
 
 @dataclass(frozen=True)
-class Case:
-    """The experiment behind one published number (roll error at t = 10 s)."""
+class Evidence:
+    """What one number is worth as evidence.
 
-    gyro: str
-    rate_dps: float
-    accel_ms2: float
-    sources: ErrorSources
-    figure: str
-
-
-_ONLY = {"bias": ErrorSources.only("bias"), "accel": ErrorSources.only("accel"),
-         "scale": ErrorSources.only("scale_factor"), "total": ErrorSources()}
-_GYRO = {"mems": "MEMS", "fog": "FOG", "laser": "laser"}
-
-
-def _case_of(id_: str) -> Case:
-    fig, gyro, what, *point = id_.split(".")
-    num = int(fig[3:])
-    src = _ONLY[what]
-    if num in (5, 6, 7):                       # 0 deg/s, 10 m/s^2
-        return Case(_GYRO[gyro], 0.0, 10.0, src, fig)
-    if num in (8, 9, 10):                      # 10 deg/s, 10 m/s^2
-        return Case(_GYRO[gyro], 10.0, 10.0, src, fig)
-    if num == 17:                              # 0 deg/s, 50 m/s^2
-        return Case(_GYRO[gyro], 0.0, 50.0, src, fig)
-    rate = {"m50": -50.0, "p50": 50.0}[point[0]]
-    accel = 10.0 if what == "total" else 0.0   # Figs. 11-13 at 10 m/s^2; 14-16 scale alone
-    return Case(_GYRO[gyro], rate, accel, src, fig)
-
-
-CASES: dict[str, Case] = {p["id"]: _case_of(p["id"]) for p in load_published()
-                          if not p["id"].startswith("claim.")}
-
-
-def _case(id_: str) -> Case:
-    if id_ not in CASES:
-        raise ValueError(f"id: unknown numeric id {id_!r}; allowed: {', '.join(CASES)}")
-    return CASES[id_]
-
-
-def case_closed_form_deg(id_: str, conventions: Conventions = Conventions(),
-                         duration_s: float = PAPER_DURATION_S) -> float:
-    """Exact noise-free roll error of an id's experiment at duration_s, deg."""
-    c = _case(id_)
-    src = ErrorSources(bias=c.sources.bias, accel=c.sources.accel, noise=False,
-                       scale_factor=c.sources.scale_factor)
-    return float(closed_form.exact_constant_error_deg(c.gyro, c.rate_dps, c.accel_ms2,
-                                                      [duration_s], src, conventions)[-1, 0])
-
-
-def case_noise_sigma_deg(id_: str, conventions: Conventions = Conventions(),
-                         duration_s: float = PAPER_DURATION_S,
-                         fs_hz: float = DEFAULT_FS_HZ) -> float:
-    """Closed-form std of the noise part of an id's roll error at duration_s, deg (0 if off)."""
-    c = _case(id_)
-    if not c.sources.noise:
-        return 0.0
-    return float(closed_form.noise_angle_std_deg(c.gyro, duration_s, fs_hz, conventions,
-                                                 scale_factor=c.sources.scale_factor))
-
-
-def case_simulated_deg(id_: str, duration_s: float = PAPER_DURATION_S,
-                       fs_hz: float = DEFAULT_FS_HZ, **options) -> float:
-    """An id's roll error by full simulation (one seeded run), deg.
-
-    options are those of experiment.run_options (span, noise, minor_steps, taylor_order,
-    seed, ...).
+    Attributes
+    ----------
+    kind : str
+        One of EVIDENCE.
+    duplicate_of : str or None
+        The number it follows from (a duplicate only).
+    relation : str or None
+        "mirror" or "within noise" (a duplicate only).
     """
-    c = _case(id_)
-    kw = run_options(**options)
-    run = simulate(c.gyro, constant_profile(c.rate_dps, duration_s, fs_hz), c.accel_ms2, fs_hz,
-                   sources=c.sources, **kw)
-    return float(run.final_roll_error_deg)
+
+    kind: str
+    duplicate_of: str | None = None
+    relation: str | None = None
+
+
+def classify_evidence(numbers, model: Mapping[str, float],
+                      noise_sigma: Mapping[str, float]) -> dict[str, Evidence]:
+    """The evidence class of every number (noise-dominated first, then duplicate).
+
+    Parameters
+    ----------
+    numbers : mapping id -> Number, or sequence of Number
+        Published values and printed intervals.
+    model : mapping id -> float
+        The deterministic value under the explanation, deg.
+    noise_sigma : mapping id -> float
+        The noise std at the time read under the explanation, deg.
+    """
+    nums = _as_numbers(numbers)
+    partners = duplicate_partners(nums)
+    out = {}
+    for i, b in nums.items():
+        if is_noise_dominated(model[i], noise_sigma.get(i, 0.0)):
+            out[i] = Evidence("noise-dominated")
+            continue
+        ev = Evidence("independent")
+        for j, relation in partners[i]:
+            a = nums[j]
+            if relation == "mirror":
+                dup = is_mirror_duplicate(model[i], model[j], a.value, b.interval)
+            else:
+                dup = is_noise_duplicate(b.value, a.value, model[i], model[j],
+                                         noise_sigma.get(i, 0.0), b.interval)
+            if dup:
+                ev = Evidence("duplicate", j, relation)
+                break
+        out[i] = ev
+    return out
+
+
+# --------------------------------------------------------------------------- the free factor
+
+def _solve_log(g: Callable[[float], float], x0: float) -> float:
+    """Root of g(x) = mean log(value / model(e^x)) by secant steps from the fixed point.
+
+    The first step is the fixed point x + g(x) (exact for an error linear in t); the secant
+    then converges superlinearly; it stops at the rounding floor (a step no smaller than the
+    last) or when |step| <= _FIT_RTOL.
+    """
+    x, gx = x0, g(x0)
+    if not np.isfinite(gx):
+        return float("nan")
+    x_new = x + gx
+    last = np.inf
+    for _ in range(_FIT_MAX_ITER):
+        g_new = g(x_new)
+        if not np.isfinite(g_new):
+            return float("nan")
+        if g_new == 0:
+            return x_new
+        den = g_new - gx
+        step = -g_new * (x_new - x) / den if den != 0 else g_new
+        if abs(step) >= last:              # the rounding floor: keep the last point
+            return float(x_new)
+        x, gx = x_new, g_new
+        x_new = x + step
+        if abs(step) <= _FIT_RTOL:
+            break
+        last = abs(step)
+    return float(x_new)
+
+
+def _log_ratio(value: float, m: float) -> float:
+    if m == 0 or not np.isfinite(m) or value / m <= 0:
+        return float("nan")
+    return math.log(value / m)
+
+
+def own_time_scale(number: Number, conventions: Conventions = Conventions()) -> float:
+    """The c that makes one number's closed form equal its published value.
+
+    Solves model_deg(number, conventions, c) = number.value in log c (_solve_log; exact in one
+    step for an error linear in t). NaN when the model and the published value differ in sign
+    or the model is zero.
+    """
+    x = _solve_log(lambda x: _log_ratio(number.value, model_deg(number, conventions,
+                                                                 math.exp(x))), 0.0)
+    return float(math.exp(x)) if np.isfinite(x) else float("nan")
+
+
+@dataclass(frozen=True)
+class Fit:
+    """The free factor c fitted on a set of numbers.
+
+    Attributes
+    ----------
+    time_scale : float
+        c minimising sum(log(value / model(c))^2) over ``used``.
+    used : tuple of str
+        The largest set of numbers whose own c agree within REL_TOL of one of them (the
+        consensus set); the others are left out of the fit as contradicting it.
+    excluded : tuple of str
+    own : dict id -> float
+        Each number's own c (own_time_scale), for all numbers offered.
+    """
+
+    time_scale: float
+    used: tuple
+    excluded: tuple
+    own: dict = field(default_factory=dict)
+
+    @property
+    def spread(self) -> tuple[float, float]:
+        """(min, max) of the own c of the numbers used."""
+        v = [self.own[i] for i in self.used]
+        return (min(v), max(v))
+
+    @property
+    def log_std(self) -> float:
+        """Standard deviation (ddof=0) of log(own c) over the numbers used."""
+        return float(np.std(np.log([self.own[i] for i in self.used])))
+
+
+def _consensus(own: Mapping[str, float]) -> tuple:
+    ids = [i for i, c in own.items() if np.isfinite(c)]
+    best, best_key = (), None
+    for k in ids:
+        inl = tuple(j for j in ids if abs(own[j] / own[k] - 1.0) <= REL_TOL)
+        dev = sum(math.log(own[j] / own[k]) ** 2 for j in inl)
+        key = (-len(inl), dev)
+        if best_key is None or key < best_key:
+            best, best_key = inl, key
+    return best
+
+
+def _ls_time_scale(nums: Sequence[Number], conventions: Conventions, start: float) -> float:
+    def g(x):
+        c = math.exp(x)
+        return sum(_log_ratio(n.value, model_deg(n, conventions, c)) for n in nums) / len(nums)
+    x = _solve_log(g, math.log(start))
+    if not np.isfinite(x):
+        raise ValueError("numbers: a closed form changes sign near the fitted c")
+    return float(math.exp(x))
+
+
+def fit_time_scale(numbers, conventions: Conventions = Conventions(),
+                   own: Mapping[str, float] | None = None) -> Fit:
+    """Fit c on a set of numbers: consensus set, then least squares in log ratio.
+
+    The consensus set is the largest set of numbers whose own c lie within REL_TOL of one of
+    them (ties: the smaller sum of squared log deviations, then the first); c then minimises
+    sum(log(value / model(c))^2) over it, i.e. mean log(value / model(c)) = 0, solved in log c
+    from their geometric mean (exact for the three-axis, nonlinear closed forms as well).
+
+    Parameters
+    ----------
+    numbers : mapping id -> Number, or sequence of Number
+    conventions : Conventions
+    own : mapping id -> float, optional
+        Precomputed own_time_scale values (saves their computation).
+
+    Raises
+    ------
+    ValueError
+        If numbers is empty or no number has a finite own c (every sign differs).
+    """
+    nums = _as_numbers(numbers)
+    if not nums:
+        raise ValueError("numbers: need at least one number to fit c on")
+    own = {i: (own[i] if own is not None and i in own else own_time_scale(n, conventions))
+           for i, n in nums.items()}
+    used = _consensus(own)
+    if not used:
+        raise ValueError("numbers: no number has a closed form of its sign, c cannot be fitted")
+    start = math.exp(sum(math.log(own[i]) for i in used) / len(used))
+    c = _ls_time_scale([nums[i] for i in used], conventions, start)
+    return Fit(c, used, tuple(i for i in nums if i not in used), own)
 
 
 # --------------------------------------------------------------------------- hypotheses
 
 @dataclass(frozen=True)
 class Hypothesis:
-    """An explanation of the paper's set-up.
+    """An explanation of the paper's unstated set-up.
 
     Attributes
     ----------
@@ -137,11 +480,10 @@ class Hypothesis:
     conventions : Conventions
         The discrete choices (span, disturbed axes, ...).
     fit_time_scale : bool
-        One free factor c: every deterministic error is c times its 10 s value, as if the
-        runs lasted c x 10 s (for the deterministic terms the same as realising c times the
-        datasheet maxima). Fitted on ``train`` ids by least squares in log ratio.
+        One free factor c: every number is read at c x t_s, as if the runs lasted c x 10 s (for
+        the deterministic terms the same as realising c times the datasheet maxima).
     train : tuple of str
-        The ids the free factor is fitted on; the others are predictions.
+        The ids c is fitted on (fit_time_scale); the others are predictions.
     """
 
     name: str
@@ -150,8 +492,10 @@ class Hypothesis:
     fit_time_scale: bool = False
     train: tuple = ()
 
+    @property
+    def free_factors(self) -> int:
+        return int(self.fit_time_scale)
 
-BIAS_IDS = ("fig05.mems.bias", "fig06.fog.bias", "fig07.laser.bias")
 
 HYPOTHESES = (
     Hypothesis("H0 face value", "Table 1 at face value, span = 2 x range, 10 s"),
@@ -173,171 +517,719 @@ def hypothesis(name: str) -> Hypothesis:
     for h in HYPOTHESES:
         if h.name == name:
             return h
-    raise ValueError(f"explanation: must be one of {[h.name for h in HYPOTHESES]}, got {name!r}")
+    raise ValueError(f"hypothesis: must be one of {[h.name for h in HYPOTHESES]}, got {name!r}")
 
 
-def fit_time_scale(published: Mapping[str, float], conventions: Conventions,
-                   train: Sequence[str]) -> float:
-    """c minimising sum(log(published / (c x closed form))^2) over the train ids.
+@dataclass(frozen=True)
+class Evaluation:
+    """One hypothesis against every number.
 
-    The closed form is evaluated at duration c x 10 s, so the fit is exact for the nonlinear
-    (three-axis) case too: c is refined by fixed-point iteration from the linear estimate.
+    Attributes
+    ----------
+    hypothesis : Hypothesis
+    fit : Fit or None
+        The fit of c on the hypothesis' train numbers (None without a free factor).
+    time_scale : float
+        c (1 without a free factor).
+    numbers : dict id -> Number
+    explained, noise_sigma : dict id -> float
+        Noise-free value and noise std at c x t_s under the hypothesis, deg.
+    role : dict id -> str
+        "fitted" for the numbers c was fitted on, else "predicted".
+    evidence : dict id -> Evidence
+    own : dict id -> float
+        The own c (under the hypothesis' conventions; NaN: signs differ) of the numbers whose
+        own c has been needed so far (a cache, filled by fits and leave_one_out).
     """
-    def ratios(c):
-        return np.array([published[i] / case_closed_form_deg(i, conventions,
-                                                              c * PAPER_DURATION_S)
-                         for i in train])
+
+    hypothesis: Hypothesis
+    fit: Fit | None
+    time_scale: float
+    numbers: dict
+    explained: dict
+    noise_sigma: dict
+    role: dict
+    evidence: dict
+    own: dict
+
+    def ratio(self, id_: str) -> float:
+        """published / explained (inf when the explained value is 0)."""
+        e = self.explained[id_]
+        return self.numbers[id_].value / e if e != 0 else float("inf")
+
+    def within(self, id_: str) -> bool:
+        """The explained value within 5 % of the published one."""
+        return within_rel_tol(self.explained[id_], self.numbers[id_].value)
+
+    def in_digits(self, id_: str) -> bool:
+        """The explained value inside the published value's printed-digits interval."""
+        return in_digits(self.explained[id_], self.numbers[id_].interval)
+
+    @property
+    def fitted(self) -> tuple:
+        return tuple(i for i in self.numbers if self.role[i] == "fitted")
+
+    @property
+    def predicted(self) -> tuple:
+        return tuple(i for i in self.numbers if self.role[i] == "predicted")
+
+    @property
+    def usable(self) -> tuple:
+        """The independent numbers (neither duplicates nor noise-dominated)."""
+        return tuple(i for i in self.numbers if self.evidence[i].kind == "independent")
+
+    @property
+    def counted(self) -> tuple:
+        """The predictions that count: predicted, independent, not noise-dominated."""
+        return tuple(i for i in self.predicted if self.evidence[i].kind == "independent")
+
+    @property
+    def hits(self) -> int:
+        """Counted predictions within 5 %."""
+        return sum(self.within(i) for i in self.counted)
+
+    @property
+    def hits_in_digits(self) -> int:
+        """Counted predictions inside their printed digits."""
+        return sum(self.in_digits(i) for i in self.counted)
+
+    @property
+    def n_within(self) -> int:
+        """All numbers (fitted, predicted, any evidence) within 5 %."""
+        return sum(self.within(i) for i in self.numbers)
+
+    @property
+    def n_predictions_within(self) -> int:
+        """All predictions (any evidence) within 5 %."""
+        return sum(self.within(i) for i in self.predicted)
+
+
+def _evaluate(h: Hypothesis, nums: dict, fs_hz: float) -> Evaluation:
+    conv = h.conventions
+    own: dict = {}
+    fit = None
     c = 1.0
-    for _ in range(50):
-        r = ratios(c)
-        if np.any(r <= 0):
-            raise ValueError("train: a published value and its closed form differ in sign")
-        c_new = c * float(np.exp(np.mean(np.log(r))))
-        if abs(c_new - c) < 1e-12 * c:
-            break
-        c = c_new
-    return c
+    if h.fit_time_scale:
+        train = {i: nums[i] for i in h.train if i in nums}
+        fit = fit_time_scale(train, conv, own)
+        own.update(fit.own)
+        c = fit.time_scale
+    explained = {i: model_deg(n, conv, c) for i, n in nums.items()}
+    sigma = {i: model_noise_sigma_deg(n, conv, c, fs_hz) for i, n in nums.items()}
+    used = fit.used if fit is not None else ()
+    role = {i: ("fitted" if i in used else "predicted") for i in nums}
+    evidence = classify_evidence(nums, explained, sigma)
+    return Evaluation(h, fit, c, nums, explained, sigma, role, evidence, own)
 
 
-def evaluate_hypothesis(h: Hypothesis, published: Mapping[str, float] | None = None) -> dict:
-    """Predicted value and ratio for every numeric id under a hypothesis.
+@lru_cache(maxsize=16)
+def _evaluate_paper(h: Hypothesis, fs_hz: float) -> Evaluation:
+    return _evaluate(h, paper_numbers(), fs_hz)
+
+
+def evaluate_hypothesis(h: Hypothesis, numbers=None, fs_hz: float = _FS_HZ) -> Evaluation:
+    """A hypothesis against every number (the paper's by default; cached for those).
+
+    Parameters
+    ----------
+    h : Hypothesis
+    numbers : mapping id -> Number or sequence of Number, optional
+        Constructed numbers (tests); default paper_numbers().
+    fs_hz : float
+        Sample rate of the noise sigma, Hz.
+    """
+    check_positive("fs_hz", fs_hz)
+    if numbers is None:
+        return _evaluate_paper(h, float(fs_hz))
+    return _evaluate(h, _as_numbers(numbers), fs_hz)
+
+
+def evaluations() -> tuple:
+    """evaluate_hypothesis for each of HYPOTHESES, in order (cached)."""
+    return tuple(evaluate_hypothesis(h) for h in HYPOTHESES)
+
+
+# --------------------------------------------------------------------------- cross-validation
+
+def _log_error(value: float, predicted: float) -> float:
+    r = value / predicted if predicted != 0 else float("inf")
+    return math.log(r) if np.isfinite(r) and r > 0 else float("inf")
+
+
+@dataclass(frozen=True)
+class LeaveOneOut:
+    """Each usable number predicted by c fitted on all the other usable numbers.
+
+    Attributes
+    ----------
+    ids : tuple of str
+        The usable numbers (independent, not noise-dominated).
+    time_scale : dict id -> float
+        c fitted without the number (1 for a hypothesis without a free factor).
+    predicted : dict id -> float
+        The number's closed form at that c, deg.
+    log_error : dict id -> float
+        log(published / predicted) (inf when the signs differ).
+    within, in_digits : dict id -> bool
+    """
+
+    ids: tuple
+    time_scale: dict
+    predicted: dict
+    log_error: dict
+    within: dict
+    in_digits: dict
+
+    @property
+    def rms_log_error(self) -> float:
+        """Root mean square of log_error over ids."""
+        return float(np.sqrt(np.mean([self.log_error[i] ** 2 for i in self.ids])))
+
+    @property
+    def hits(self) -> int:
+        return sum(self.within.values())
+
+    @property
+    def hits_in_digits(self) -> int:
+        return sum(self.in_digits.values())
+
+    @property
+    def spread(self) -> tuple[float, float]:
+        """(min, max) of the fitted c over the left-out numbers."""
+        v = list(self.time_scale.values())
+        return (min(v), max(v))
+
+
+_LOO_CACHE: dict = {}
+
+
+def leave_one_out(ev: Evaluation) -> LeaveOneOut:
+    """Leave-one-out over an evaluation's usable numbers (cached per evaluation).
+
+    For a hypothesis with a free factor, c is refitted (fit_time_scale) on the other usable
+    numbers for each one left out; without one every number is a prediction at c = 1.
+    """
+    hit = _LOO_CACHE.get(id(ev))
+    if hit is not None and hit[0] is ev:
+        return hit[1]
+    ids = ev.usable
+    conv = ev.hypothesis.conventions
+    if ev.hypothesis.fit_time_scale:
+        for i in ids:
+            if i not in ev.own:
+                ev.own[i] = own_time_scale(ev.numbers[i], conv)
+    cs, pred = {}, {}
+    for i in ids:
+        if ev.hypothesis.fit_time_scale:
+            rest = {j: ev.numbers[j] for j in ids if j != i}
+            c = fit_time_scale(rest, conv, ev.own).time_scale
+        else:
+            c = 1.0
+        cs[i] = c
+        pred[i] = model_deg(ev.numbers[i], conv, c)
+    out = LeaveOneOut(ids, cs, pred,
+                      {i: _log_error(ev.numbers[i].value, pred[i]) for i in ids},
+                      {i: within_rel_tol(pred[i], ev.numbers[i].value) for i in ids},
+                      {i: in_digits(pred[i], ev.numbers[i].interval) for i in ids})
+    _LOO_CACHE[id(ev)] = (ev, out)
+    return out
+
+
+@dataclass(frozen=True)
+class CrossFit:
+    """c fitted on one group of usable numbers, predicting another.
+
+    Attributes
+    ----------
+    fitted_on, predicts : str
+        Group names ("bias", "scale_factor").
+    fit : Fit
+    predicted_ids : tuple of str
+    predicted : dict id -> float
+        Closed forms at the fitted c, deg.
+    within, in_digits : dict id -> bool
+    """
+
+    fitted_on: str
+    predicts: str
+    fit: Fit
+    predicted_ids: tuple
+    predicted: dict
+    within: dict
+    in_digits: dict
+
+    @property
+    def hits(self) -> int:
+        return sum(self.within.values())
+
+    @property
+    def hits_in_digits(self) -> int:
+        return sum(self.in_digits.values())
+
+
+def cross_validation(ev: Evaluation, groups: Sequence[str] = ("bias", "scale_factor")
+                     ) -> tuple[list[CrossFit], LeaveOneOut]:
+    """Fit c on each group's usable numbers and predict the other group's; and leave-one-out.
+
+    Parameters
+    ----------
+    ev : Evaluation
+        Its conventions and evidence are used. Without a free factor the list is empty and
+        the leave-one-out is the plain prediction at c = 1.
+    groups : pair of str
+        Sources (Number.source) of the two groups.
 
     Returns
     -------
-    dict with keys time_scale (c or 1), predicted {id: deg}, ratio {id: published/predicted},
-    within {id: bool, |ratio - 1| <= REL_TOL}, n_train, n_test_within, n_test.
+    (list of CrossFit, one per direction; LeaveOneOut)
     """
-    if published is None:
-        published = {p["id"]: p["value"] for p in load_published() if p["id"] in CASES}
-    c = fit_time_scale(published, h.conventions, h.train) if h.fit_time_scale else 1.0
-    pred = {i: case_closed_form_deg(i, h.conventions, c * PAPER_DURATION_S) for i in published}
-    ratio = {i: (published[i] / pred[i] if pred[i] != 0 else np.inf) for i in published}
-    within = {i: bool(abs(ratio[i] - 1.0) <= REL_TOL) for i in published}
-    test = [i for i in published if i not in h.train]
-    return dict(time_scale=c, predicted=pred, ratio=ratio, within=within,
-                n_train=len(h.train), n_test=len(test),
-                n_test_within=sum(within[i] for i in test),
-                n_within=sum(within.values()))
+    if not ev.hypothesis.fit_time_scale:
+        return [], leave_one_out(ev)
+    if len(groups) != 2:
+        raise ValueError(f"groups: must be two sources, got {groups!r}")
+    conv = ev.hypothesis.conventions
+    by = {g: {i: ev.numbers[i] for i in ev.usable if ev.numbers[i].source == g}
+          for g in groups}
+    for g in groups:
+        if not by[g]:
+            raise ValueError(f"groups: no usable number has source {g!r}")
+    out = []
+    for a, b in (groups, groups[::-1]):
+        fit = fit_time_scale(by[a], conv, ev.own)
+        ev.own.update(fit.own)
+        pred = {i: model_deg(n, conv, fit.time_scale) for i, n in by[b].items()}
+        out.append(CrossFit(a, b, fit, tuple(by[b]), pred,
+                            {i: within_rel_tol(pred[i], by[b][i].value) for i in by[b]},
+                            {i: in_digits(pred[i], by[b][i].interval) for i in by[b]}))
+    return out, leave_one_out(ev)
+
+
+# --------------------------------------------------------------------------- the choice
+
+@dataclass(frozen=True)
+class Choice:
+    """The outcome of CHOICE_CRITERION over the hypotheses.
+
+    Attributes
+    ----------
+    winner : str
+    ranking : tuple of str
+        Best first.
+    tied : tuple of str
+        The hypotheses with the winner's number of hits (the winner included).
+    decided_by : str
+        "hits" (no tie), "free factors", "leave-one-out error", or "tie" (equal on every
+        criterion: the first in HYPOTHESES order is kept).
+    hits, free_factors : dict name -> int
+    loo_error : dict name -> float
+        Leave-one-out RMS log error, for the tied hypotheses only.
+    """
+
+    winner: str
+    ranking: tuple
+    tied: tuple
+    decided_by: str
+    hits: dict
+    free_factors: dict
+    loo_error: dict
+
+
+def choose_hypothesis(hits: Mapping[str, int], free_factors: Mapping[str, int],
+                      loo_error: "Mapping[str, float] | Callable[[str], float]") -> Choice:
+    """Rank hypotheses by CHOICE_CRITERION.
+
+    Parameters
+    ----------
+    hits : mapping name -> int
+        Independent, not noise-dominated predictions within 5 %. Order = preference on a
+        complete tie.
+    free_factors : mapping name -> int
+    loo_error : mapping name -> float, or callable name -> float
+        Leave-one-out RMS log error; a callable is only called for hypotheses tied on hits
+        and free factors.
+    """
+    names = list(hits)
+    if not names:
+        raise ValueError("hits: need at least one hypothesis")
+    get = loo_error if callable(loo_error) else loo_error.__getitem__
+    top = max(hits[n] for n in names)
+    tied = [n for n in names if hits[n] == top]
+    fewest = min(free_factors[n] for n in tied)
+    lean = [n for n in tied if free_factors[n] == fewest]
+    loo = {n: float(get(n)) for n in lean} if len(lean) > 1 else {}
+    if len(tied) == 1:
+        decided = "hits"
+        winner = tied[0]
+    elif len(lean) == 1:
+        decided = "free factors"
+        winner = lean[0]
+    else:
+        best = min(loo.values())
+        close = [n for n in lean if math.isclose(loo[n], best, rel_tol=_LOO_TIE_RTOL)]
+        winner = close[0]
+        decided = "tie" if len(close) > 1 else "leave-one-out error"
+
+    def key(n):
+        return (-hits[n], free_factors[n], loo.get(n, math.inf), names.index(n))
+    ranking = tuple([winner] + sorted((n for n in names if n != winner), key=key))
+    return Choice(winner, ranking, tuple(tied), decided, dict(hits), dict(free_factors), loo)
+
+
+@dataclass(frozen=True)
+class Explanation:
+    """The chosen explanation of the paper's numbers, as curves a figure can draw.
+
+    Attributes
+    ----------
+    hypothesis : Hypothesis
+        Its name, description and conventions.
+    time_scale : float
+        The free factor c (1 without one): the paper's values at t are the closed forms at
+        c x t.
+    criterion : str
+        The rule that chose it (CHOICE_CRITERION).
+    choice : Choice
+        What that rule found (ties, the deciding criterion).
+    """
+
+    hypothesis: Hypothesis
+    time_scale: float
+    criterion: str
+    choice: Choice
+
+    @property
+    def conventions(self) -> Conventions:
+        return self.hypothesis.conventions
+
+    def error_deg(self, gyro, rate_dps: float, accel_ms2: float, t_s,
+                  sources: ErrorSources = ErrorSources()) -> np.ndarray:
+        """The explanation's noise-free roll error at times t_s, deg.
+
+        The exact closed form (closed_form.exact_constant_error_deg) under the hypothesis'
+        conventions, read at c x t_s; noise is left out (see noise_sigma_deg).
+
+        Parameters
+        ----------
+        gyro : str or GyroSpec
+        rate_dps : float
+            Constant roll rate.
+        accel_ms2 : float
+        t_s : float or array_like, shape (n_times,)
+        sources : ErrorSources
+
+        Returns
+        -------
+        ndarray, shape (n_times,)
+        """
+        t = np.atleast_1d(np.asarray(t_s, dtype=float))
+        if t.ndim != 1:
+            raise ValueError(f"t_s: must be a scalar or 1-D, got shape {t.shape}")
+        src = ErrorSources(bias=sources.bias, accel=sources.accel, noise=False,
+                           scale_factor=sources.scale_factor)
+        return closed_form.exact_constant_error_deg(gyro, float(rate_dps), float(accel_ms2),
+                                                    self.time_scale * t, src,
+                                                    self.conventions)[:, 0]
+
+    def noise_sigma_deg(self, gyro, t_s, fs_hz: float = _FS_HZ,
+                        sources: ErrorSources = ErrorSources()) -> np.ndarray:
+        """The explanation's noise std at times t_s, deg (zeros when noise is off).
+
+        The same c x t mapping as error_deg: the band is the noise of a run read at c x t_s,
+        sigma sqrt(c t / fs) (closed_form.noise_angle_std_deg). Had c instead scaled the
+        datasheet maxima, the band would be that of t_s; the quoted numbers cannot tell the
+        two readings apart, and one mapping keeps curve and band consistent.
+
+        Returns
+        -------
+        ndarray, shape (n_times,)
+        """
+        check_positive("fs_hz", fs_hz)
+        t = np.atleast_1d(np.asarray(t_s, dtype=float))
+        if t.ndim != 1:
+            raise ValueError(f"t_s: must be a scalar or 1-D, got shape {t.shape}")
+        if not sources.noise:
+            return np.zeros(t.shape)
+        return np.asarray(closed_form.noise_angle_std_deg(
+            gyro, self.time_scale * t, fs_hz, self.conventions,
+            scale_factor=sources.scale_factor), dtype=float)
+
+
+def _choice_from(evs: Sequence[Evaluation]) -> Choice:
+    by = {e.hypothesis.name: e for e in evs}
+    return choose_hypothesis({n: e.hits for n, e in by.items()},
+                             {n: e.hypothesis.free_factors for n, e in by.items()},
+                             lambda n: leave_one_out(by[n]).rms_log_error)
+
+
+@lru_cache(maxsize=1)
+def explanation() -> Explanation:
+    """The best-supported explanation of the paper's numbers (cached).
+
+    Every hypothesis of HYPOTHESES is evaluated on the closed forms and the published values
+    only (no results files), and the winner is chosen by CHOICE_CRITERION.
+    """
+    evs = evaluations()
+    choice = _choice_from(evs)
+    ev = next(e for e in evs if e.hypothesis.name == choice.winner)
+    return Explanation(ev.hypothesis, ev.time_scale, CHOICE_CRITERION, choice)
 
 
 # --------------------------------------------------------------------------- verdicts
 
-def status_of(published: float, reproduced: float, explained: float | None = None,
-              deterministic: float | None = None, noise_sigma: float = 0.0) -> str:
-    """The table's status, by the rule of issue 4.
+def status_of(published: float, reproduced: float | None, explained: float | None = None,
+              deterministic: float | None = None, noise_sigma: float = 0.0,
+              explained_sigma: float = 0.0) -> str:
+    """The status of a numeric row.
 
-    reproduced: |reproduced - published| <= 5 % |published|, or, for a noise-dominated value
-    (noise sigma >= |deterministic part|), |published - deterministic| <= 3 sigma;
-    explained: not reproduced, but the explained value is within 5 %; else not reproduced.
+    Parameters
+    ----------
+    published : float
+    reproduced : float or None
+        The figure notebook's value under the paper's conditions; None or NaN: NOT_RUN.
+    explained : float, optional
+        The explanation's noise-free value.
+    deterministic, noise_sigma : float, optional
+        Face-value noise-free value and noise std (for the noise band).
+    explained_sigma : float
+        Noise std under the explanation.
+
+    Returns
+    -------
+    "reproduced": |reproduced - published| <= 5 % |published|, or the value is noise-dominated
+    at face value and |published - deterministic| <= 3 sigma; "explained": not reproduced, but
+    the explained value is within 5 %, or noise-dominated under the explanation with the
+    published value inside its 3-sigma band; "not reproduced" otherwise; NOT_RUN without a
+    reproduced value.
     """
-    if abs(reproduced - published) <= REL_TOL * abs(published):
+    if reproduced is None or not np.isfinite(reproduced):
+        return NOT_RUN
+    if within_rel_tol(reproduced, published):
         return "reproduced"
-    if deterministic is not None and noise_sigma > 0 and noise_sigma >= abs(deterministic) \
+    if deterministic is not None and is_noise_dominated(deterministic, noise_sigma) \
             and abs(published - deterministic) <= NOISE_BAND_SIGMA * noise_sigma:
         return "reproduced"
-    if explained is not None and np.isfinite(explained) \
-            and abs(explained - published) <= REL_TOL * abs(published):
-        return "explained"
+    if explained is not None and np.isfinite(explained):
+        if within_rel_tol(explained, published):
+            return "explained"
+        if is_noise_dominated(explained, explained_sigma) \
+                and abs(published - explained) <= NOISE_BAND_SIGMA * explained_sigma:
+            return "explained"
     return "not reproduced"
+
+
+@dataclass(frozen=True)
+class ClaimVerdict:
+    """The verdict on one qualitative claim.
+
+    Attributes
+    ----------
+    id : str
+    status : str
+        One of CLAIM_STATUSES.
+    numbers : dict name -> float
+        The computed quantities the verdict rests on (named in the claim's rule).
+    missing : tuple of str
+        The results quantities that were missing or not run under the paper's conditions
+        (status "not evaluated").
+    """
+
+    id: str
+    status: str
+    numbers: dict = field(default_factory=dict)
+    missing: tuple = ()
 
 
 def _orders(a: float, b: float) -> float:
     return float(np.log10(abs(a) / abs(b)))
 
 
-def claim_verdicts(values: Mapping[str, float]) -> dict[str, tuple[str, str]]:
-    """(status, note) for each claim.* id from reproduced numbers.
-
-    ``values`` needs the results quantities: figNN.gyro.bias / .noise.sigma_closed_form for
-    Figs. 5-7, fig03.gyro.deviation_std, fig12/13 total.p50, and three_axes.max_ratio when
-    present. An order-of-magnitude claim "~n orders" holds within +-0.5 of n; "comparable"
-    means within one order of magnitude.
-    """
-    v = values
-    out = {}
-    b = [v["fig05.mems.bias"], v["fig06.fog.bias"], v["fig07.laser.bias"]]
-    o1, o2 = _orders(b[0], b[1]), _orders(b[1], b[2])
-    ok = [abs(o1 - 3) <= 0.5, abs(o2 - 3) <= 0.5]
-    out["claim.bias_orders"] = (
-        "holds" if all(ok) else "partly" if any(ok) else "does not hold",
-        f"MEMS/FOG bias error {o1:.2f} orders, FOG/laser {o2:.2f} orders (claim: 3 each)")
-    n = [v["fig05.mems.noise.sigma_closed_form"], v["fig06.fog.noise.sigma_closed_form"],
-         v["fig07.laser.noise.sigma_closed_form"]]
-    om = abs(_orders(n[0], n[1]))
-    ol = _orders(min(n[0], n[1]), n[2])
-    ok = [om <= 1.0, abs(ol - 3) <= 0.5]
-    out["claim.noise_orders"] = (
-        "holds" if all(ok) else "partly" if any(ok) else "does not hold",
-        f"noise sigma at 10 s: MEMS and FOG {om:.2f} orders apart, laser {ol:.2f} orders below "
-        "the smaller (claim: comparable, 3)")
-    s = {g: v[f"fig03.{g}.deviation_std"] for g in ("mems", "fog", "laser")}
-    ok = [s["laser"] < s["mems"], s["fog"] < s["mems"]]
-    out["claim.fig3_noise"] = (
-        "holds" if all(ok) else "partly" if any(ok) else "does not hold",
-        f"output noise std laser/MEMS = {s['laser'] / s['mems']:.3g}, FOG/MEMS = "
-        f"{s['fog'] / s['mems']:.3g} (Table 1's FOG density 0.0084 exceeds the MEMS 0.0035)")
-    r = [abs(_orders(v["fig06.fog.bias"], v["fig06.fog.noise.sigma_closed_form"])),
-         abs(_orders(v["fig07.laser.bias"], v["fig07.laser.noise.sigma_closed_form"]))]
-    ok = [x <= 1.0 for x in r]
-    out["claim.optical_bias_vs_noise"] = (
-        "holds" if all(ok) else "partly" if any(ok) else "does not hold",
-        f"bias vs noise sigma at 10 s: FOG {r[0]:.2f}, laser {r[1]:.2f} orders apart "
-        "(comparable: within 1)")
-    sc = []
-    for fig, g in (("fig12", "fog"), ("fig13", "laser")):
-        base = max(abs(v[f"fig0{6 if g == 'fog' else 7}.{g}.bias"]),
-                   v[f"fig0{6 if g == 'fog' else 7}.{g}.noise.sigma_closed_form"])
-        sc.append(_orders(v[f"{fig}.{g}.total.p50"], base))
-    ok = [abs(x - 1) <= 0.5 for x in sc]
-    out["claim.scale_one_order"] = (
-        "holds" if all(ok) else "partly" if any(ok) else "does not hold",
-        f"total error at +50 deg/s over the larger of bias and noise: FOG {sc[0]:.2f}, laser "
-        f"{sc[1]:.2f} orders (claim: ~1)")
-    if "three_axes.max_ratio" in v:
-        mr = v["three_axes.max_ratio"]
-        rot = [v[k] for k in v if k.startswith("three_axes.") and
-               k.endswith(".no_noise.10dps.rotation_ratio")]
-        extra = (f"; as a rotation angle the noise-free error is the same on every axis "
-                 f"(ratio {max(rot):.6g}), the Euler-channel spread is coupling of the "
-                 "representation and depends on the time read (notebooks/three_axes)"
-                 if rot else "")
-        out["claim.three_axes"] = (
-            "holds" if mr <= 1.5 else "partly" if mr <= 3 else "does not hold",
-            f"largest/smallest final error over roll, pitch, yaw at 10 s: {mr:.3g} across the "
-            f"three gyros (holds <= 1.5, partly <= 3){extra}")
-    else:
-        out["claim.three_axes"] = ("not evaluated", "results/three_axes.csv is missing")
-    return out
+def _grade(ok: Sequence[bool]) -> str:
+    return "holds" if all(ok) else "partly" if any(ok) else "does not hold"
 
 
-def build_table(values: Mapping[str, float], explained: Mapping[str, float],
-                notes: Mapping[str, str], conventions: Conventions = Conventions()) -> list[dict]:
-    """Rows of the comparison table, in published.csv order.
+def _bias(fig, g):
+    return paper.result_id(fig, g, "bias")
+
+
+def _sigma(fig, g):
+    return paper.result_id(fig, g, "noise") + ".sigma_closed_form"
+
+
+_BREAKDOWN = (("fig05", "MEMS"), ("fig06", "FOG"), ("fig07", "laser"))
+_SURFACE_P50 = {"FOG": paper.result_id("fig12", "FOG", "all", "rate", 50.0),
+                "laser": paper.result_id("fig13", "laser", "all", "rate", 50.0)}
+_OPTICAL = {"FOG": ("fig06", "FOG"), "laser": ("fig07", "laser")}
+THREE_AXES_MAX = "three_axes.max_ratio"
+THREE_AXES_ROTATION_SUFFIX = ".no_noise.10dps.rotation_ratio"
+_FIG3 = {g: f"fig03.{g.lower()}.deviation_std" for g in ("MEMS", "FOG", "laser")}
+# the rule of each claim: an "~n orders" claim holds within +-0.5 of n; "comparable" means
+# within one order; the three axes agree within a factor 1.5 (holds) or 3 (partly)
+ORDERS_TOL = 0.5
+COMPARABLE_ORDERS = 1.0
+THREE_AXES_HOLDS, THREE_AXES_PARTLY = 1.5, 3.0
+
+
+def claim_verdicts(values: Mapping[str, float]) -> dict[str, ClaimVerdict]:
+    """The verdict on each claim.* of the paper, from reproduced numbers.
 
     Parameters
     ----------
-    values : mapping quantity -> reproduced value (the figure notebooks' results)
-    explained : mapping id -> value under the chosen explanation
-    notes : mapping id -> one-sentence note for numeric rows (claims bring their own)
+    values : mapping quantity -> float
+        Results rows run under the paper's conditions (and the three-axes study's rows). A
+        claim whose inputs are missing is "not evaluated".
     """
-    rows = []
-    claims = claim_verdicts(values)
-    for p in load_published():
-        i = p["id"]
-        row = dict(id=i, figure=p["figure"], gyro=p["gyro"], quantity=p["quantity"],
-                   unit=p["unit"], published=p["value"])
-        if i in CASES:
-            if i not in values:
-                raise ValueError(f"values: no reproduced value for {i!r}")
-            rep = float(values[i])
-            exp = explained.get(i)
-            det = case_closed_form_deg(i, conventions)
-            sig = case_noise_sigma_deg(i, conventions)
-            row.update(reproduced=rep, ratio=p["value"] / rep if rep else np.inf,
-                       explained=exp, status=status_of(p["value"], rep, exp, det, sig),
-                       note=notes.get(i, ""))
+    def need(*names):
+        return tuple(n for n in names if n not in values or not np.isfinite(values[n]))
+
+    out = {}
+
+    def put(id_, names, fn):
+        miss = need(*names)
+        if miss:
+            out[id_] = ClaimVerdict(id_, "not evaluated", {}, miss)
         else:
-            status, note = claims[i]
-            row.update(reproduced=None, ratio=None, explained=None, status=status, note=note)
-        rows.append(row)
+            status, nums = fn()
+            out[id_] = ClaimVerdict(id_, status, nums)
+
+    v = values
+    bias = [_bias(f, g) for f, g in _BREAKDOWN]
+    sig = [_sigma(f, g) for f, g in _BREAKDOWN]
+
+    def bias_orders():
+        o1, o2 = _orders(v[bias[0]], v[bias[1]]), _orders(v[bias[1]], v[bias[2]])
+        return (_grade([abs(o1 - 3) <= ORDERS_TOL, abs(o2 - 3) <= ORDERS_TOL]),
+                dict(mems_over_fog=o1, fog_over_laser=o2))
+    put("claim.bias_orders", bias, bias_orders)
+
+    def noise_orders():
+        om = abs(_orders(v[sig[0]], v[sig[1]]))
+        ol = _orders(min(v[sig[0]], v[sig[1]]), v[sig[2]])
+        return (_grade([om <= COMPARABLE_ORDERS, abs(ol - 3) <= ORDERS_TOL]),
+                dict(mems_vs_fog=om, laser_below=ol))
+    put("claim.noise_orders", sig, noise_orders)
+
+    def fig3():
+        s = {g: v[q] for g, q in _FIG3.items()}
+        nd = {g: get_gyro(g).noise_density_dps_per_rtHz for g in ("MEMS", "FOG")}
+        return (_grade([s["laser"] < s["MEMS"], s["FOG"] < s["MEMS"]]),
+                dict(laser_over_mems=s["laser"] / s["MEMS"], fog_over_mems=s["FOG"] / s["MEMS"],
+                     fog_density=nd["FOG"], mems_density=nd["MEMS"]))
+    put("claim.fig3_noise", tuple(_FIG3.values()), fig3)
+
+    opt = {g: (_bias(f, g), _sigma(f, g)) for g, (f, g) in _OPTICAL.items()}
+
+    def optical():
+        r = {g: abs(_orders(v[b], v[s])) for g, (b, s) in opt.items()}
+        return (_grade([x <= COMPARABLE_ORDERS for x in r.values()]),
+                dict(fog_orders=r["FOG"], laser_orders=r["laser"]))
+    put("claim.optical_bias_vs_noise", tuple(x for p in opt.values() for x in p), optical)
+
+    def scale_one():
+        sc = {g: _orders(v[_SURFACE_P50[g]], max(abs(v[b]), v[s]))
+              for g, (b, s) in opt.items()}
+        return (_grade([abs(x - 1) <= ORDERS_TOL for x in sc.values()]),
+                dict(fog_orders=sc["FOG"], laser_orders=sc["laser"]))
+    put("claim.scale_one_order",
+        tuple(_SURFACE_P50.values()) + tuple(x for p in opt.values() for x in p), scale_one)
+
+    rot = [v[k] for k in v if k.startswith("three_axes.")
+           and k.endswith(THREE_AXES_ROTATION_SUFFIX) and np.isfinite(v[k])]
+
+    def three():
+        mr = v[THREE_AXES_MAX]
+        status = ("holds" if mr <= THREE_AXES_HOLDS else "partly" if mr <= THREE_AXES_PARTLY
+                  else "does not hold")
+        nums = dict(max_ratio=mr)
+        if rot:
+            nums["rotation_ratio"] = max(rot)
+        return status, nums
+    put("claim.three_axes", (THREE_AXES_MAX,), three)
+    return {c: out[c] for c in paper.claims() if c in out}
+
+
+@dataclass(frozen=True)
+class TableRow:
+    """One numeric row of the comparison table (numbers and labels only; no prose).
+
+    Attributes
+    ----------
+    number : Number
+    reproduced : float or None
+        The figure notebook's value under the paper's conditions (None: not run so).
+    face_deterministic, face_sigma : float
+        Face-value (H0) closed form and noise std, deg.
+    explained, explained_sigma : float
+        Under the explanation, deg.
+    role, evidence : str
+    duplicate_of, duplicate_relation : str or None
+        The number a duplicate follows from, and how ("mirror", "within noise").
+    status : str
+    """
+
+    number: Number
+    reproduced: float | None
+    face_deterministic: float
+    face_sigma: float
+    explained: float
+    explained_sigma: float
+    role: str
+    evidence: str
+    duplicate_of: str | None
+    duplicate_relation: str | None
+    status: str
+
+    @property
+    def id(self) -> str:
+        return self.number.id
+
+    @property
+    def ratio(self) -> float | None:
+        """published / reproduced (None when not run; inf for a zero)."""
+        if self.reproduced is None:
+            return None
+        return self.number.value / self.reproduced if self.reproduced else float("inf")
+
+    @property
+    def explained_ratio(self) -> float:
+        return self.number.value / self.explained if self.explained else float("inf")
+
+    @property
+    def in_digits(self) -> bool:
+        return in_digits(self.explained, self.number.interval)
+
+    @property
+    def within(self) -> bool:
+        return within_rel_tol(self.explained, self.number.value)
+
+    @property
+    def counted(self) -> bool:
+        """A prediction that counts: predicted, independent (so not noise-dominated)."""
+        return self.role == "predicted" and self.evidence == "independent"
+
+
+def build_table(reproduced: Mapping[str, float], expl: Explanation | None = None,
+                fs_hz: float = _FS_HZ) -> list[TableRow]:
+    """The numeric rows of the comparison table, in data/published.csv order.
+
+    Parameters
+    ----------
+    reproduced : mapping id -> float
+        The figure notebooks' values run under the paper's conditions ONLY; an id absent
+        here gets status NOT_RUN.
+    expl : Explanation, optional
+        Default explanation().
+    """
+    expl = expl or explanation()
+    ev = evaluate_hypothesis(expl.hypothesis, fs_hz=fs_hz)
+    face = Conventions()
+    rows = []
+    for i, n in ev.numbers.items():
+        rep = reproduced.get(i)
+        rep = float(rep) if rep is not None and np.isfinite(rep) else None
+        det = model_deg(n, face)
+        sig = model_noise_sigma_deg(n, face, 1.0, fs_hz)
+        e = ev.evidence[i]
+        status = status_of(n.value, rep, ev.explained[i], det, sig, ev.noise_sigma[i])
+        rows.append(TableRow(n, rep, det, sig, ev.explained[i], ev.noise_sigma[i], ev.role[i],
+                             e.kind, e.duplicate_of, e.relation, status))
     return rows

@@ -1,353 +1,462 @@
-"""Why the published numbers differ from a face-value reproduction, and the comparison table.
+"""What the published numbers say beyond the verdicts: the figure notebooks' results, read back,
+and the diagnostics of the numbers the explanation does not match.
 
-The paper's unstated choices are treated as hypotheses (comparison.HYPOTHESES). This module
-collects the figure notebooks' reproduced numbers, evaluates the hypotheses, reads off what each
-published number implies about the gyro's parameters under the chosen explanation (so that two
-figures contradicting each other show up as two different implied values of one datasheet
-parameter), writes the notes of the table, and writes results/comparison.csv and .md.
+The comparison module decides the verdicts; this one reads the figure notebooks'
+results/*.csv (quantity, value, unit, conditions) and computes what each number implies about
+the gyro's datasheet under the explanation (first order: a single-source error is -x t read at
+t = c t_s, so x = -value / (c t_s)), the Fig. 11 pair's scale-factor term (its half difference:
+under Eq. 1 the scale-factor term is odd in the rate and the bias and acceleration terms are not),
+and the noisy totals' distance from the noise-free values in noise sigmas. It computes only;
+gyro_attitude.report.comparison writes the sentences.
 
 API
 ---
-reproduced_values
-    quantity -> value from every results/*.csv.
-hypothesis_rows
-    One row per hypothesis: free factor, ids explained, predictions that hold.
-implied_parameters
-    What each published number implies for B, S or dK/K under an explanation.
-explained_values
-    Every numeric id's noise-free value under the explanation (the table's `explained`).
-noise_sigma_under, simulated_under
-    The noise std under the explanation, and one seeded simulation under it, per id.
-notes_for
-    The one-sentence note of each numeric row, computed from the numbers.
-write_comparison
-    results/comparison.csv and results/comparison.md with its summary line.
+PAPER_CONDITIONS, Reproduced, read_results, paper_values, claim_inputs
+    Results rows with their conditions; the values run under the paper's conditions.
+ImpliedParameter, implied_parameters
+    The B, S or dK/K each single-source number implies under the explanation.
+NoiseDeviation, noise_deviations, NoiseSummary, noise_summary
+    Each noisy number's (published - noise-free) / sigma under every noise convention.
+Fig11Analysis, fig11_analysis
+    The MEMS scale-factor term Fig. 11's two values imply, and whether Figs. 8 and 14 allow it.
+FaceRatios, face_ratios
+    published / face value for the bias and the scale-factor numbers.
+Study, study
+    All of the above and the comparison table's rows, for one results folder.
 """
 
 from __future__ import annotations
 
-import csv
-import io
+import math
+from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Mapping
 
 import numpy as np
+import pandas as pd
 
 from . import comparison as cmp
-from .experiment import DEFAULT_FS_HZ, DEFAULT_MINOR_STEPS
-from .published import load_published
-from .report import atomic_write_text, format_value, read_rows
-from .sensors import (Conventions, accel_sensitivity_rps_per_ms2, bias_rps, get_gyro,
-                      scale_factor_error, span_dps)
-from .units import RAD
+from . import paper
+from .sensors import NOISE_CONVENTIONS, get_gyro, span_dps
 
-__all__ = ["reproduced_values", "hypothesis_rows", "implied_parameters", "explained_values",
-           "notes_for", "write_comparison", "published_numbers", "summary_counts",
-           "noise_sigma_under", "simulated_under"]
+__all__ = ["PAPER_CONDITIONS", "Reproduced", "read_results", "paper_values", "claim_inputs",
+           "ImpliedParameter", "implied_parameters", "NoiseDeviation", "noise_deviations",
+           "NoiseSummary", "noise_summary", "Fig11Analysis", "fig11_analysis", "FaceRatios",
+           "face_ratios", "Study", "study"]
 
-
-def published_numbers() -> dict[str, float]:
-    """id -> published value, numeric rows only."""
-    return {p["id"]: p["value"] for p in load_published() if p["id"] in cmp.CASES}
+PAPER_CONDITIONS = "paper"   # the `conditions` of a row run under the paper's conditions
 
 
-def reproduced_values(results_dir: "str | Path") -> dict[str, float]:
-    """quantity -> value from every CSV in results_dir with columns quantity, value, unit."""
+@dataclass(frozen=True)
+class Reproduced:
+    """One results row.
+
+    Attributes
+    ----------
+    quantity : str
+    value : float
+    unit : str
+    conditions : str or None
+        "paper", "off-paper: <what differed>", or None when the file has no conditions column.
+    path : str
+        The file it came from.
+    """
+
+    quantity: str
+    value: float
+    unit: str
+    conditions: str | None
+    path: str
+
+    @property
+    def under_paper_conditions(self) -> bool:
+        return self.conditions == PAPER_CONDITIONS
+
+
+def read_results(results_dir: "str | Path") -> dict[str, Reproduced]:
+    """Every row of every results_dir/*.csv whose first columns are quantity, value.
+
+    Non-numeric values are skipped; a later file's row replaces an earlier one of the same
+    quantity (files in sorted order).
+    """
     out = {}
     for path in sorted(Path(results_dir).glob("*.csv")):
-        with open(path, newline="") as f:
-            header = f.readline().strip().split(",")
-        if header[:2] != ["quantity", "value"]:
+        frame = pd.read_csv(path, dtype=str, keep_default_na=False)
+        if list(frame.columns[:2]) != ["quantity", "value"]:
             continue
-        for r in read_rows(path):
-            if isinstance(r["value"], float):
-                out[r["quantity"]] = r["value"]
+        has_cond = "conditions" in frame.columns
+        for r in frame.to_dict("records"):
+            try:
+                v = float(r["value"])
+            except ValueError:
+                continue
+            out[r["quantity"]] = Reproduced(r["quantity"], v, r.get("unit", ""),
+                                            r["conditions"] if has_cond else None, str(path))
     return out
 
 
-def hypothesis_rows(published: Mapping[str, float] | None = None) -> list[dict]:
-    """Each hypothesis: its fitted factor and how many published numbers it explains."""
-    published = published or published_numbers()
-    rows = []
-    for h in cmp.HYPOTHESES:
-        e = cmp.evaluate_hypothesis(h, published)
-        rows.append(dict(hypothesis=h.name, description=h.description,
-                         free_factors=int(h.fit_time_scale), time_scale=e["time_scale"],
-                         fitted_on=len(h.train), explained=e["n_within"], of=len(published),
-                         predictions_within=e["n_test_within"], predictions=e["n_test"],
-                         _evaluation=e))
-    return rows
+def paper_values(reproduced: Mapping[str, Reproduced]) -> dict[str, float]:
+    """quantity -> value for the rows run under the paper's conditions only."""
+    return {q: r.value for q, r in reproduced.items() if r.under_paper_conditions}
 
 
-def implied_parameters(hypothesis: cmp.Hypothesis, time_scale: float,
-                       published: Mapping[str, float] | None = None) -> dict[str, dict]:
-    """The datasheet value each single-source published number implies under an explanation.
+def claim_inputs(reproduced: Mapping[str, Reproduced]) -> dict[str, float]:
+    """The values the claims are judged on.
 
-    For a bias id the implied bias in % of span, for a scale id the implied dK/K in %, for an
-    acceleration id the implied S in (deg/s)/g, each next to Table 1's value: the ratio is 1
-    where the number agrees with Table 1 under the explanation. First order: error = -x t with
-    t = time_scale x 10 s.
+    The rows run under the paper's conditions, and the three-axes study's rows (its file has
+    no conditions column: it is not one of the paper's figures, and the claim it tests states
+    no conditions of its own).
     """
-    published = published or published_numbers()
-    conv = hypothesis.conventions
-    t = time_scale * cmp.PAPER_DURATION_S
+    out = paper_values(reproduced)
+    out.update({q: r.value for q, r in reproduced.items()
+                if q.startswith("three_axes.") and r.conditions is None})
+    return out
+
+
+# --------------------------------------------------------------------------- implied parameters
+
+@dataclass(frozen=True)
+class ImpliedParameter:
+    """What one single-source number implies about one datasheet parameter.
+
+    Attributes
+    ----------
+    id : str
+    gyro : str
+    parameter : {"bias", "scale_factor", "accel"}
+        The number's source.
+    implied : float
+        The parameter the number implies under the explanation, in Table 1's unit.
+    table : float
+        Table 1's value, same unit.
+    unit : str
+        Table 1's unit: "% of span", "%", "(deg/s)/g".
+    """
+
+    id: str
+    gyro: str
+    parameter: str
+    implied: float
+    table: float
+    unit: str
+
+    @property
+    def ratio(self) -> float:
+        """implied / table (1 where the number agrees with Table 1 under the explanation)."""
+        return self.implied / self.table if self.table else float("inf")
+
+
+def implied_parameters(expl: cmp.Explanation | None = None, numbers=None
+                       ) -> dict[str, ImpliedParameter]:
+    """The datasheet value each single-source number implies under the explanation.
+
+    First order: error = -x t with t = c t_s and x = B (bias), dK/K omega_i (scale factor) or
+    S a_r (acceleration). The bias is returned in % of span under the explanation's span
+    convention and bias fraction, as Table 1 states it.
+    """
+    expl = expl or cmp.explanation()
+    conv = expl.conventions
+    nums = cmp.paper_numbers() if numbers is None else dict(numbers)
     out = {}
-    for i, v in published.items():
-        c = cmp.CASES[i]
-        spec = get_gyro(c.gyro)
-        s = c.sources
-        if s.bias and not (s.scale_factor or s.accel):
-            table = bias_rps(spec, conv) * RAD
-            implied = -v / t
-            out[i] = dict(parameter="bias", unit="% of span",
-                          implied=implied / span_dps(spec, conv) * 100 / conv.bias_fraction,
-                          table=spec.bias_pct_span, ratio=implied / table if table else np.inf)
-        elif s.scale_factor and not (s.bias or s.accel):
-            table = scale_factor_error(spec, conv)
-            implied = -v / (c.rate_dps * t)
-            out[i] = dict(parameter="scale factor error", unit="%", implied=implied * 100,
-                          table=spec.scale_factor_error_pct,
-                          ratio=implied / table if table else np.inf)
-        elif s.accel and not (s.bias or s.scale_factor):
-            table = accel_sensitivity_rps_per_ms2(spec, conv) * RAD * c.accel_ms2
-            implied = -v / t
-            out[i] = dict(parameter="acceleration sensitivity", unit="(deg/s)/g",
-                          implied=implied / c.accel_ms2 * conv.g_ms2,
-                          table=spec.accel_sensitivity_dps_per_g,
-                          ratio=implied / table if table else np.inf)
+    for i, n in nums.items():
+        spec = get_gyro(n.gyro)
+        t = expl.time_scale * n.t_s
+        if n.source == "bias":
+            x = -n.value / t                                   # deg/s
+            implied = x / span_dps(spec, conv) * 100 / conv.bias_fraction
+            out[i] = ImpliedParameter(i, n.gyro, "bias", implied, spec.bias_pct_span,
+                                      "% of span")
+        elif n.source == "scale_factor":
+            k = -n.value / (n.rate_dps * t)
+            out[i] = ImpliedParameter(i, n.gyro, "scale_factor",
+                                      k * 100 / conv.scale_factor_fraction,
+                                      spec.scale_factor_error_pct, "%")
+        elif n.source == "accel":
+            s = -n.value / (n.accel_ms2 * t) * conv.g_ms2      # (deg/s)/g
+            out[i] = ImpliedParameter(i, n.gyro, "accel", s / conv.accel_sensitivity_fraction,
+                                      spec.accel_sensitivity_dps_per_g, "(deg/s)/g")
     return out
 
 
-def explained_values(hypothesis: cmp.Hypothesis, time_scale: float,
-                     published: Mapping[str, float] | None = None) -> dict[str, float]:
-    """Every numeric id's noise-free value under the explanation (conventions, c x 10 s), deg.
+# --------------------------------------------------------------------------- noise
 
-    The explanation is one of the deterministic terms: a single noise realisation of the paper
-    cannot be re-drawn, so the `explained` column is the exact closed form (the noise's size
-    under the explanation is reported beside it by simulated_under and noise_sigma_under).
+@dataclass(frozen=True)
+class NoiseDeviation:
+    """(published - noise-free) of one noisy number, in noise sigmas per noise convention.
+
+    Attributes
+    ----------
+    id, gyro : str
+    published, noise_free : float
+        deg; noise_free under the explanation.
+    z : dict convention -> float
+        (published - noise_free) / sigma, sigma under that noise convention at c x t_s.
     """
-    published = published or published_numbers()
-    return {i: cmp.case_closed_form_deg(i, hypothesis.conventions,
-                                        time_scale * cmp.PAPER_DURATION_S) for i in published}
+
+    id: str
+    gyro: str
+    published: float
+    noise_free: float
+    z: dict
+
+    @property
+    def deviation(self) -> float:
+        return self.published - self.noise_free
 
 
-def noise_sigma_under(hypothesis: cmp.Hypothesis, time_scale: float,
-                      published: Mapping[str, float] | None = None) -> dict[str, float]:
-    """The closed-form noise std of each id's roll error under the explanation, deg."""
-    published = published or published_numbers()
-    return {i: cmp.case_noise_sigma_deg(i, hypothesis.conventions,
-                                        time_scale * cmp.PAPER_DURATION_S) for i in published}
-
-
-def simulated_under(hypothesis: cmp.Hypothesis, time_scale: float,
-                    seeds: Mapping[str, int] | None = None, **options) -> dict[str, float]:
-    """Every numeric id simulated (one seeded realisation) under the explanation, deg.
-
-    The duration c x 10 s is snapped to whole attitude updates (at most half an update, 2 ms
-    at the defaults). seeds: id -> noise seed (default: the figure number, as in the figure
-    notebooks).
-    """
-    conv = hypothesis.conventions
-    fs = options.pop("fs_hz", DEFAULT_FS_HZ)
-    step = options.get("minor_steps", DEFAULT_MINOR_STEPS)
-    duration = max(1, round(time_scale * cmp.PAPER_DURATION_S * fs / step)) * step / fs
-    out = {}
-    for i, c in cmp.CASES.items():
-        seed = (seeds or {}).get(i, int(c.figure[3:]))
-        out[i] = cmp.case_simulated_deg(
-            i, duration_s=duration, fs_hz=fs, span=conv.span,
-            disturbed_axes=conv.disturbed_axes, bias_fraction=conv.bias_fraction,
-            scale_factor_fraction=conv.scale_factor_fraction, noise=conv.noise,
-            seed=seed, **options)
-    return out
-
-
-def _fig11_vs_fig14(published: Mapping[str, float]) -> tuple[float, float]:
-    """MEMS scale-factor term implied by Fig. 11's pair (half the difference) and by Fig. 14."""
-    half_diff = (published["fig11.mems.total.m50"] - published["fig11.mems.total.p50"]) / 2
-    fig14 = (published["fig14.mems.scale.m50"] - published["fig14.mems.scale.p50"]) / 2
-    return half_diff, fig14
-
-
-def notes_for(values: Mapping[str, float], explained: Mapping[str, float],
-              hypothesis: cmp.Hypothesis, time_scale: float,
-              published: Mapping[str, float] | None = None) -> dict[str, str]:
-    """One sentence per numeric id, from the numbers (nothing typed but the wording)."""
-    published = published or published_numbers()
-    implied = implied_parameters(hypothesis, time_scale, published)
-    h_short = hypothesis.name.split(" ")[0]
-    notes = {}
-    # implied parameter per (gyro, parameter) over all ids, to spot contradictions
-    by_param: dict[tuple, list] = {}
-    for i, d in implied.items():
-        by_param.setdefault((cmp.CASES[i].gyro, d["parameter"]), []).append((i, d))
-    for i, p in published.items():
-        rep = values[i]
-        exp = explained.get(i)
-        face = p / rep
-        if abs(face - 1) <= cmp.REL_TOL:
-            notes[i] = f"matches Table 1 at face value (paper/reproduced = {face:.3f})"
-            continue
-        if exp is not None and abs(p / exp - 1) <= cmp.REL_TOL:
-            notes[i] = (f"face value is {1 / face:.3g}x the paper; under {h_short} (span = "
-                        f"{hypothesis.conventions.span}, c = {time_scale:.3f}) paper/explained "
-                        f"= {p / exp:.3f}")
-            continue
-        ratio_exp = p / exp if exp else np.inf
-        if i in implied:
-            d = implied[i]
-            others = [(j, e) for j, e in by_param[(cmp.CASES[i].gyro, d["parameter"])]
-                      if j != i]
-            disagree = [(j, e) for j, e in others
-                        if abs(e["implied"] / d["implied"] - 1) > cmp.REL_TOL]
-            if disagree:
-                j, e = disagree[0]
-                notes[i] = (f"implies {d['parameter']} {d['implied']:.3g} {d['unit']} under "
-                            f"{h_short}, {d['ratio']:.3g}x Table 1's {d['table']:g}, while "
-                            f"{j} implies {e['implied']:.3g}: the paper's figures disagree")
-            elif others:
-                j, e = others[0]
-                notes[i] = (f"implies {d['parameter']} {d['implied']:.3g} {d['unit']} under "
-                            f"{h_short}, {d['ratio']:.3g}x Table 1's {d['table']:g}, as {j} "
-                            f"does ({e['implied']:.3g}): a consistent extra factor that no "
-                            f"stated unit or convention gives (unexplained)")
-            else:
-                notes[i] = (f"implies {d['parameter']} {d['implied']:.3g} {d['unit']} under "
-                            f"{h_short}, {d['ratio']:.3g}x Table 1's {d['table']:g}; no stated "
-                            f"unit or convention gives that factor (unexplained)")
-        elif i.startswith("fig11.mems.total"):
-            hd, f14 = _fig11_vs_fig14(published)
-            notes[i] = (f"paper/explained = {ratio_exp:.3g}: Fig. 11's two values imply a "
-                        f"scale-factor term of {hd:.3f} deg at 50 deg/s, Fig. 14 says {f14:g} "
-                        f"and the laser pins c to 1e-3 precision, so the small difference "
-                        f"at -50 deg/s cannot be matched (unexplained)")
-        else:
-            notes[i] = f"paper/explained = {ratio_exp:.3g} under {h_short} (unexplained)"
-    return notes
-
-
-def summary_counts(rows) -> dict[str, int]:
-    """How many rows have each status."""
-    out: dict[str, int] = {}
-    for r in rows:
-        out[r["status"]] = out.get(r["status"], 0) + 1
-    return out
-
-
-def _fmt(v) -> str:
-    if v is None:
-        return ""
-    if isinstance(v, (float, np.floating)):
-        return "inf" if not np.isfinite(v) else format_value(v)
-    return str(v)
-
-
-def write_comparison(rows, csv_path: "str | Path", md_path: "str | Path",
-                     hypothesis: cmp.Hypothesis, time_scale: float) -> str:
-    """Write the table as CSV and Markdown; returns the summary line."""
-    buf = io.StringIO()
-    w = csv.writer(buf, lineterminator="\n")
-    w.writerow(cmp.TABLE_COLUMNS)
-    for r in rows:
-        w.writerow([_fmt(r[c]) for c in cmp.TABLE_COLUMNS])
-    atomic_write_text(csv_path, buf.getvalue())
-    num = [r for r in rows if r["id"] in cmp.CASES]
-    cl = [r for r in rows if r["id"] not in cmp.CASES]
-    n = summary_counts(num)
-    c = summary_counts(cl)
-    summary = (f"Of the paper's {len(num)} numbers, {n.get('reproduced', 0)} reproduce at face "
-               f"value, {n.get('explained', 0)} more are explained by {hypothesis.name} "
-               f"(span = {hypothesis.conventions.span}, time scale c = {time_scale:.4f}), and "
-               f"{n.get('not reproduced', 0)} are not reproduced. Of its {len(cl)} qualitative "
-               f"claims, {c.get('holds', 0)} hold, {c.get('partly', 0)} hold partly and "
-               f"{c.get('does not hold', 0)} do not hold"
-               + (f" ({c['not evaluated']} not evaluated)" if c.get("not evaluated") else "")
-               + ".")
-
-    def md(v, sig=4):
-        if v is None:
-            return ""
-        if isinstance(v, (float, np.floating)):
-            return "inf" if not np.isfinite(v) else f"{v:.{sig}g}"
-        return str(v).replace("|", "/")
-
-    lines = ["# Comparison: every number the paper quotes, reproduced", "", f"**{summary}**",
-             "", "Generated by notebooks/discrepancies.ipynb (`make figures`); `reproduced` is "
-             "the library's defaults under the paper's stated conditions (Table 1 at face "
-             "value, 10 s), `explained` the same experiment under the explanation above. "
-             "Rule: reproduced within 5 % (or inside the +-3 sigma noise band for "
-             "noise-dominated values), explained within 5 % under the explanation only.", "",
-             "| " + " | ".join(cmp.TABLE_COLUMNS) + " |",
-             "|" + "---|" * len(cmp.TABLE_COLUMNS)]
-    for r in rows:
-        lines.append("| " + " | ".join(md(r[c]) for c in cmp.TABLE_COLUMNS) + " |")
-    atomic_write_text(md_path, "\n".join(lines) + "\n")
-    return summary
-
-
-def noise_deviation_rows(hypothesis: cmp.Hypothesis, time_scale: float,
-                         published: Mapping[str, float] | None = None) -> list[dict]:
-    """For each noisy id: published minus the explanation's noise-free value, in noise sigmas,
-    under every noise convention (what the paper's single realisations say about its noise)."""
-    from .sensors import NOISE_CONVENTIONS
-    published = published or published_numbers()
-    det = explained_values(hypothesis, time_scale, published)
+def noise_deviations(expl: cmp.Explanation | None = None) -> list[NoiseDeviation]:
+    """Every number whose experiment has noise on, against the explanation's noise band."""
+    expl = expl or cmp.explanation()
+    ev = cmp.evaluate_hypothesis(expl.hypothesis)
     rows = []
-    for i, p in published.items():
-        if not cmp.CASES[i].sources.noise:
+    for i, n in ev.numbers.items():
+        if not n.sources.noise:
             continue
-        row = dict(id=i, published=p, noise_free=det[i], deviation=p - det[i])
+        z = {}
         for name in NOISE_CONVENTIONS:
-            conv = hypothesis.conventions.replace(noise=name)
-            sig = cmp.case_noise_sigma_deg(i, conv, time_scale * cmp.PAPER_DURATION_S)
-            row[f"z[{name}]"] = (p - det[i]) / sig if sig else np.inf
-        rows.append(row)
+            sig = cmp.model_noise_sigma_deg(n, expl.conventions.replace(noise=name),
+                                            expl.time_scale)
+            z[name] = (n.value - ev.explained[i]) / sig if sig else float("inf")
+        rows.append(NoiseDeviation(i, n.gyro, n.value, ev.explained[i], z))
     return rows
 
 
-def conclusion_markdown(hyp_rows, table_rows, hypothesis: cmp.Hypothesis, time_scale: float,
-                        noise_rows) -> str:
-    """The discrepancies notebook's conclusion, in plain words, from the numbers."""
-    best = next(r for r in hyp_rows if r["hypothesis"] == hypothesis.name)
-    h0 = hyp_rows[0]
-    num = [r for r in table_rows if r["id"] in cmp.CASES]
-    face = [abs(r["published"] / r["reproduced"]) for r in num]
-    unexplained = [r for r in num if r["status"] == "not reproduced"]
-    lines = [
-        f"- At face value (Table 1, span = 2 x range, 10 s) {h0['explained']} of the "
-        f"{h0['of']} published numbers reproduce within 5 %; paper/reproduced ranges from "
-        f"{min(face):.3g} to {max(face):.3g}, most between 0.19 and 0.41 for the bias and "
-        "scale-factor numbers.",
-        f"- **{hypothesis.name}**: {hypothesis.description}. The one free factor, fitted on the "
-        f"{best['fitted_on']} bias numbers, is c = {time_scale:.4f} (the runs behave as if they "
-        f"lasted {time_scale * cmp.PAPER_DURATION_S:.2f} s, or as if {time_scale:.0%} of the "
-        "datasheet maxima were used: the quoted numbers cannot tell these apart). It then "
-        f"predicts {best['predictions_within']} of the other {best['predictions']} numbers "
-        f"within 5 %: {best['explained']} of {best['of']} in all.",
-    ]
-    for r in hyp_rows:
-        if r["hypothesis"] != hypothesis.name:
-            lines.append(f"  - {r['hypothesis']}: {r['explained']} of {r['of']} within 5 % "
-                         f"(c = {r['time_scale']:.4f}, {r['free_factors']} free factor(s)).")
-    lines.append(f"- Not explained by any hypothesis ({len(unexplained)}):")
-    for r in unexplained:
-        lines.append(f"  - `{r['id']}` (paper {r['published']:g} deg): {r['note']}.")
-    optical = [r for r in noise_rows if cmp.CASES[r["id"]].gyro != "MEMS"]
-    if optical:
-        from scipy.stats import norm
-        conv_names = [k[2:-1] for k in optical[0] if k.startswith("z[")]
-        zmax = {n: max(abs(r[f"z[{n}]"]) for r in optical) for n in conv_names}
-        fog = [r for r in optical if cmp.CASES[r["id"]].gyro == "FOG"]
-        p_fog = float(np.prod([2 * norm.cdf(abs(r["z[sqrt_fs]"])) - 1 for r in fog]))
-        lines.append(
-            "- Noise, read from the optical gyros' totals (Figs. 12-13, where every deterministic "
-            "term is explained; the MEMS totals carry the unexplained terms above): the largest "
-            "|published - noise-free| in noise sigmas is "
-            + ", ".join(f"{zmax[n]:.2g} for `{n}`" for n in conv_names)
-            + f". A convention beyond 3 sigma is ruled out ("
-            + (", ".join(f"`{n}`" for n in conv_names if zmax[n] > 3) or "none")
-            + f"). The FOG pair sits so close to its noise-free values that two realisations "
-            f"under the default would land that close with probability {p_fog:.1g}: the paper's "
-            "FOG noise was much smaller than N sqrt(t), or those values were read from the "
-            "curves' trend; four numbers cannot pin the noise convention down.")
-    return "\n".join(lines)
+@dataclass(frozen=True)
+class NoiseSummary:
+    """What the optical gyros' noisy totals say about the noise convention.
+
+    Attributes
+    ----------
+    ids : tuple of str
+        The optical (FOG, laser) noisy numbers used.
+    max_abs_z : dict convention -> float
+        The largest |z| over them.
+    ruled_out : tuple of str
+        Conventions with max |z| > NOISE_BAND_SIGMA.
+    fog_ids : tuple of str
+    fog_probability : float
+        Probability that |z| would be at most the observed for every FOG number under the
+        default convention (independent normal realisations): prod(2 Phi(|z|) - 1).
+    default : str
+        The default noise convention.
+    """
+
+    ids: tuple
+    max_abs_z: dict
+    ruled_out: tuple
+    fog_ids: tuple
+    fog_probability: float
+    default: str
+
+
+def noise_summary(rows: list[NoiseDeviation]) -> NoiseSummary | None:
+    """Summary of the optical gyros' rows (None when there are none)."""
+    optical = [r for r in rows if r.gyro != "MEMS"]
+    if not optical:
+        return None
+    names = list(optical[0].z)
+    zmax = {n: max(abs(r.z[n]) for r in optical) for n in names}
+    fog = [r for r in optical if r.gyro == "FOG"]
+    default = cmp.Conventions().noise
+    prob = float(np.prod([math.erf(abs(r.z[default]) / math.sqrt(2)) for r in fog]))
+    return NoiseSummary(tuple(r.id for r in optical), zmax,
+                        tuple(n for n in names if zmax[n] > cmp.NOISE_BAND_SIGMA),
+                        tuple(r.id for r in fog), prob, default)
+
+
+# --------------------------------------------------------------------------- Fig. 11
+
+@dataclass(frozen=True)
+class Fig11Analysis:
+    """The MEMS pair of Fig. 11 against Figs. 8 and 14, under the explanation.
+
+    Under Eq. 1 the scale-factor term is odd in the rate, the bias and acceleration terms are
+    even: half the difference of the -50 and +50 deg/s totals is the scale-factor term at
+    50 deg/s, half their sum the rest.
+
+    Attributes
+    ----------
+    m50_id, p50_id : str
+        Fig. 11's -50 and +50 deg/s totals.
+    half_difference, mean : float
+        (m50 - p50) / 2 and (m50 + p50) / 2 of the published values, deg.
+    explained_half_difference, explained_mean : float
+        The same under the explanation, deg.
+    scale_fraction : float
+        The realised fraction of Table 1's MEMS dK/K for which the explanation's half
+        difference equals the published one (NaN when none in (0, 1] does).
+    scale_ids : tuple of str
+        The MEMS scale-factor-only numbers (Figs. 8 and 14).
+    scale_under_fraction : dict id -> float
+        Their closed forms with that fraction, deg.
+    scale_in_digits : dict id -> bool
+        Whether those print as the paper's digits.
+    m50_under_fraction, p50_under_fraction : float
+        Fig. 11's totals with that fraction, deg.
+    laser_id : str
+        The laser scale-factor number with the most digits (the one that pins c best).
+    laser_c : float
+        Its own c under the explanation's conventions.
+    laser_c_interval : (float, float)
+        The own c of the ends of its printed-digits interval.
+    """
+
+    m50_id: str
+    p50_id: str
+    half_difference: float
+    mean: float
+    explained_half_difference: float
+    explained_mean: float
+    scale_fraction: float
+    scale_ids: tuple
+    scale_under_fraction: dict
+    scale_in_digits: dict
+    m50_under_fraction: float
+    p50_under_fraction: float
+    laser_id: str
+    laser_c: float
+    laser_c_interval: tuple
+
+    @property
+    def scale_change(self) -> float:
+        """scale_fraction - 1 (negative: a smaller scale-factor term)."""
+        return self.scale_fraction - 1.0
+
+    def within(self, id_: str) -> bool:
+        """Fig. 11's value with the fraction within 5 % of the published one."""
+        v = self.m50_under_fraction if id_ == self.m50_id else self.p50_under_fraction
+        return cmp.within_rel_tol(v, cmp.paper_numbers()[id_].value)
+
+
+def fig11_analysis(expl: cmp.Explanation | None = None) -> Fig11Analysis:
+    """The Fig. 11 pair's scale-factor term and what Figs. 8, 14 and 16 allow."""
+    from scipy.optimize import brentq
+
+    expl = expl or cmp.explanation()
+    nums = cmp.paper_numbers()
+    c = expl.time_scale
+    m_id = paper.result_id("fig11", "MEMS", "all", "rate", -50.0)
+    p_id = paper.result_id("fig11", "MEMS", "all", "rate", 50.0)
+    m, p = nums[m_id], nums[p_id]
+    scale_ids = tuple(i for i, n in nums.items() if n.gyro == "MEMS" and
+                      n.source == "scale_factor")
+
+    def under(f, n):
+        return cmp.model_deg(n, expl.conventions.replace(scale_factor_fraction=f), c)
+
+    def gap(f):
+        return (under(f, m) - under(f, p)) / 2 - (m.value - p.value) / 2
+    try:
+        f = float(brentq(gap, 1e-3, 1.0, xtol=1e-14))
+    except ValueError:             # no sign change: no fraction in (0, 1] matches
+        f = float("nan")
+    scale = {i: (under(f, nums[i]) if np.isfinite(f) else float("nan")) for i in scale_ids}
+    laser = [n for n in nums.values() if n.gyro == "laser" and n.source == "scale_factor"]
+    best = min(laser, key=lambda n: (n.half_width / abs(n.value), n.rate_dps < 0))
+    ends = []
+    for v in best.interval:
+        ends.append(cmp.own_time_scale(replace(best, value=v), expl.conventions))
+    return Fig11Analysis(
+        m_id, p_id, (m.value - p.value) / 2, (m.value + p.value) / 2,
+        (under(1.0, m) - under(1.0, p)) / 2, (under(1.0, m) + under(1.0, p)) / 2, f,
+        scale_ids, scale, {i: cmp.in_digits(scale[i], nums[i].interval) for i in scale_ids},
+        under(f, m) if np.isfinite(f) else float("nan"),
+        under(f, p) if np.isfinite(f) else float("nan"),
+        best.id, cmp.own_time_scale(best, expl.conventions), (min(ends), max(ends)))
+
+
+# --------------------------------------------------------------------------- face value
+
+@dataclass(frozen=True)
+class FaceRatios:
+    """published / face-value closed form, by source.
+
+    Attributes
+    ----------
+    ratios : dict source -> dict id -> float
+        For the single-source deterministic numbers (bias, scale_factor, accel).
+    """
+
+    ratios: dict
+
+    def range(self, source: str, ids=None) -> tuple[float, float]:
+        """(min, max) of the ratios of one source (optionally of some ids only)."""
+        r = self.ratios[source]
+        v = [r[i] for i in (ids if ids is not None else r)]
+        return (min(v), max(v))
+
+
+def face_ratios(numbers=None) -> FaceRatios:
+    """published / closed form at face value (Table 1, default conventions, t_s)."""
+    nums = cmp.paper_numbers() if numbers is None else dict(numbers)
+    out: dict[str, dict] = {}
+    for i, n in nums.items():
+        if n.source in ("bias", "scale_factor", "accel"):
+            m = cmp.model_deg(n, cmp.Conventions())
+            out.setdefault(n.source, {})[i] = n.value / m if m else float("inf")
+    return FaceRatios(out)
+
+
+# --------------------------------------------------------------------------- everything at once
+
+@dataclass(frozen=True)
+class Study:
+    """Everything the discrepancies notebook shows, computed once.
+
+    Attributes
+    ----------
+    explanation : comparison.Explanation
+    evaluations : tuple of comparison.Evaluation
+        One per comparison.HYPOTHESES.
+    cross_validation : dict hypothesis name -> (list of CrossFit, LeaveOneOut)
+    reproduced : dict quantity -> Reproduced
+        Every results row read.
+    conditions : dict id -> str or None
+        The conditions of each published id's results row (None: the row states none); ids
+        without a row are absent.
+    rows : list of comparison.TableRow
+    claims : dict id -> comparison.ClaimVerdict
+    implied : dict id -> ImpliedParameter
+    fig11 : Fig11Analysis
+    noise : list of NoiseDeviation
+    noise_summary : NoiseSummary or None
+    face : FaceRatios
+    """
+
+    explanation: cmp.Explanation
+    evaluations: tuple
+    cross_validation: dict
+    reproduced: dict
+    conditions: dict
+    rows: list
+    claims: dict
+    implied: dict
+    fig11: Fig11Analysis
+    noise: list
+    noise_summary: NoiseSummary | None
+    face: FaceRatios
+
+    @property
+    def evaluation(self) -> cmp.Evaluation:
+        """The explanation's evaluation."""
+        return next(e for e in self.evaluations
+                    if e.hypothesis.name == self.explanation.hypothesis.name)
+
+
+def study(results_dir: "str | Path") -> Study:
+    """The comparison with the paper, from the figure notebooks' results in results_dir.
+
+    Only rows run under the paper's conditions are compared; a missing or off-paper row makes
+    its id's status comparison.NOT_RUN and a claim that needs it "not evaluated".
+    """
+    expl = cmp.explanation()
+    evs = cmp.evaluations()
+    cv = {e.hypothesis.name: cmp.cross_validation(e) for e in evs}
+    rep = read_results(results_dir)
+    ids = cmp.paper_numbers()
+    conditions = {i: rep[i].conditions for i in ids if i in rep}
+    rows = cmp.build_table(paper_values(rep), expl)
+    noise = noise_deviations(expl)
+    return Study(expl, evs, cv, rep, conditions, rows, cmp.claim_verdicts(claim_inputs(rep)),
+                 implied_parameters(expl), fig11_analysis(expl), noise, noise_summary(noise),
+                 face_ratios())

@@ -1,0 +1,313 @@
+"""Reading the figure notebooks' results, the diagnostics of the unexplained numbers, and the
+comparison's presentation (table, summary line, notes, conclusion), on constructed results."""
+
+import json
+import math
+from pathlib import Path
+
+import matplotlib
+import numpy as np
+import pandas as pd
+import pytest
+from numpy.testing import assert_allclose
+
+from gyro_attitude import comparison as cmp
+from gyro_attitude import discrepancies as dis
+from gyro_attitude.sensors import Conventions
+
+matplotlib.use("Agg")
+from gyro_attitude.report import comparison as rc  # noqa: E402  (after the backend)
+
+ROOT = Path(__file__).resolve().parents[1]
+H3 = cmp.hypothesis("H3 span as range + time scale")
+H4 = cmp.hypothesis("H4 roll axis only + H3")
+
+
+def _write(path, rows, conditions=True):
+    cols = ["quantity", "value", "unit"] + (["conditions"] if conditions else [])
+    pd.DataFrame(rows, columns=cols).to_csv(path, index=False)
+
+
+def _paper_results(tmp, off_paper=(), drop=()):
+    """A results folder as the figure notebooks write it: face-value closed forms as the
+    reproduced values, the noise sigmas, Fig. 3 and the three-axes study."""
+    rows = []
+    for i, n in cmp.paper_numbers().items():
+        if i in drop:
+            continue
+        cond = "off-paper: duration_s = 20" if i in off_paper else "paper"
+        rows.append((i, cmp.model_deg(n, Conventions()), "deg", cond))
+    for fig, g in (("fig05", "mems"), ("fig06", "fog"), ("fig07", "laser")):
+        rows.append((f"{fig}.{g}.noise.sigma_closed_form",
+                     {"mems": 0.011, "fog": 0.0266, "laser": 1.8e-5}[g], "deg", "paper"))
+    for g, s in (("mems", 0.11), ("fog", 0.27), ("laser", 1.8e-4)):
+        rows.append((f"fig03.{g}.deviation_std", s, "deg/s", "paper"))
+    rows.append(("fig03.mems.note", "n/a", "", "paper"))           # not a number: skipped
+    _write(tmp / "figs.csv", rows)
+    _write(tmp / "three_axes.csv", [("three_axes.max_ratio", 1.3, ""),
+                                    ("three_axes.mems.no_noise.10dps.rotation_ratio", 1.0, "")],
+           conditions=False)
+    pd.DataFrame({"a": [1]}).to_csv(tmp / "other.csv", index=False)   # not a results table
+    return tmp
+
+
+@pytest.fixture(scope="module")
+def paper_study(tmp_path_factory):
+    d = _paper_results(tmp_path_factory.mktemp("paper"))
+    return dis.study(d)
+
+
+@pytest.fixture(scope="module")
+def off_study(tmp_path_factory):
+    d = _paper_results(tmp_path_factory.mktemp("off"), off_paper=("fig08.mems.scale",),
+                       drop=("fig09.fog.scale", "fig06.fog.bias"))
+    return dis.study(d)
+
+
+# --------------------------------------------------------------------------- reading
+
+def test_read_results_keeps_conditions_and_skips_non_tables(tmp_path):
+    _write(tmp_path / "a.csv", [("q1", 1.5, "deg", "paper"), ("q2", "x", "", "paper"),
+                                ("q3", 2.0, "deg", "off-paper: seed")])
+    _write(tmp_path / "b.csv", [("three_axes.max_ratio", 1.2, "")], conditions=False)
+    pd.DataFrame({"x": [1]}).to_csv(tmp_path / "c.csv", index=False)
+    rep = dis.read_results(tmp_path)
+    assert set(rep) == {"q1", "q3", "three_axes.max_ratio"}
+    assert rep["q1"].under_paper_conditions and not rep["q3"].under_paper_conditions
+    assert rep["three_axes.max_ratio"].conditions is None
+    assert dis.paper_values(rep) == {"q1": 1.5}
+    assert dis.claim_inputs(rep) == {"q1": 1.5, "three_axes.max_ratio": 1.2}
+
+
+def test_an_off_paper_or_missing_row_is_not_compared(off_study):
+    rows = {r.id: r for r in off_study.rows}
+    assert rows["fig08.mems.scale"].status == cmp.NOT_RUN          # off-paper
+    assert rows["fig09.fog.scale"].status == cmp.NOT_RUN           # missing
+    assert rows["fig10.laser.scale"].status == "explained"
+    notes = rc.notes_of(off_study)
+    assert "ran off-paper: duration_s = 20" in notes["fig08.mems.scale"]
+    assert "no row" in notes["fig09.fog.scale"]
+    assert off_study.claims["claim.bias_orders"].status == "not evaluated"
+    line = rc.summary_line(off_study.rows, off_study.claims, off_study.explanation)
+    assert "(17 of them run under the paper's conditions)" in line
+    assert "(3 not evaluated)" in line
+
+
+def test_a_results_folder_without_conditions_gives_a_table_not_a_traceback(tmp_path):
+    _write(tmp_path / "fig08.csv", [("fig08.mems.scale", -1.0, "deg")], conditions=False)
+    st = dis.study(tmp_path)
+    assert all(r.status == cmp.NOT_RUN for r in st.rows)
+    assert "states no conditions" in rc.notes_of(st)["fig08.mems.scale"]
+    frame = rc.frame_of(st)
+    assert list(frame.columns) == list(rc.TABLE_COLUMNS)
+    assert set(frame.loc[frame.id.str.startswith("claim."), "status"]) == {"not evaluated"}
+
+
+# --------------------------------------------------------------------------- diagnostics
+
+def test_fig11_half_difference_and_the_scale_term_figs_8_and_14_allow():
+    a = dis.fig11_analysis(cmp.Explanation(H3, cmp.evaluate_hypothesis(H3).time_scale, "",
+                                           cmp.explanation().choice))
+    # (-0.2178 - (-4.0216)) / 2 and (-0.2178 + -4.0216) / 2, by hand
+    assert_allclose(a.half_difference, 1.9019, rtol=1e-12)
+    assert_allclose(a.mean, -2.1197, rtol=1e-12)
+    assert (a.m50_id, a.p50_id) == ("fig11.mems.total.m50", "fig11.mems.total.p50")
+    # a MEMS scale-factor term about 5.7 % smaller, ~1.88 deg at 50 deg/s, under H3
+    assert_allclose(a.scale_change, -0.057, atol=1e-3)
+    assert_allclose(a.scale_under_fraction["fig14.mems.scale.m50"], 1.877, atol=1e-3)
+    assert a.scale_in_digits == {"fig08.mems.scale": True, "fig14.mems.scale.m50": True,
+                                 "fig14.mems.scale.p50": True}
+    assert a.within(a.p50_id) and not a.within(a.m50_id)
+    # the laser's scale value alone: c = 1.039e-3 / (50 x 5.2e-6 x 10) = 0.3996
+    assert a.laser_id == "fig16.laser.scale.p50"
+    assert_allclose(a.laser_c, 1.039e-3 / 2.6e-3, rtol=1e-9)
+    assert_allclose(a.laser_c_interval, (1.0385e-3 / 2.6e-3, 1.0395e-3 / 2.6e-3), rtol=1e-9)
+
+
+def test_fig11_on_the_roll_axis_only_is_linear():
+    e = cmp.Explanation(H4, 0.4, "", cmp.explanation().choice)
+    a = dis.fig11_analysis(e)
+    # roll axis only: the scale-factor term at 50 deg/s equals the half difference exactly
+    assert_allclose(a.scale_under_fraction["fig14.mems.scale.m50"], 1.9019, rtol=1e-9)
+    assert_allclose(a.scale_fraction, 1.9019 / (50 * 0.01 * 4.0), rtol=1e-9)
+
+
+def test_implied_parameters_by_hand():
+    e = cmp.Explanation(H4, 0.4, "", cmp.explanation().choice)
+    imp = dis.implied_parameters(e)
+    # S = 0.0168 deg / (10 m/s^2 x 4 s) x 9.80665 m/s^2 per g
+    assert_allclose(imp["fig05.mems.accel"].implied, 0.0168 / 40 * 9.80665, rtol=1e-12)
+    assert_allclose(imp["fig05.mems.accel"].ratio, 0.0168 / 40 * 9.80665 / 0.02, rtol=1e-12)
+    # bias: 2.018 deg / 4 s = 0.5045 deg/s = 0.1009 % of the 500 deg/s range
+    assert_allclose(imp["fig05.mems.bias"].implied, 2.018 / 4 / 500 * 100, rtol=1e-12)
+    assert imp["fig05.mems.bias"].unit == "% of span"
+    # FOG scale: 0.0824 / (10 x 4) = 0.206 % against 0.02 %
+    assert_allclose(imp["fig09.fog.scale"].implied, 0.0824 / 40 * 100, rtol=1e-12)
+    assert "fig11.mems.total.m50" not in imp
+
+
+def test_face_ratios_by_hand():
+    f = dis.face_ratios()
+    # scale factor, linear: -0.4 / (-10 deg/s x 1 % x 10 s) = 0.4
+    assert_allclose(f.ratios["scale_factor"]["fig08.mems.scale"], 0.4, rtol=1e-12)
+    assert_allclose(f.ratios["scale_factor"]["fig09.fog.scale"], 0.0824 / 0.02, rtol=1e-9)
+    lo, hi = f.range("bias")
+    assert_allclose(lo, f.ratios["bias"]["fig05.mems.bias"], rtol=0)
+    assert 0.18 < lo < 0.19 and 0.2 < hi < 0.21
+
+
+def test_noise_deviations_and_summary():
+    rows = dis.noise_deviations()
+    assert [r.id for r in rows] == [i for i in cmp.paper_numbers() if ".total." in i]
+    e = cmp.explanation()
+    r = next(r for r in rows if r.id == "fig12.fog.total.p50")
+    sig = 0.0084 * math.sqrt(e.time_scale * 10) * 1.0002
+    assert_allclose(r.z["sqrt_fs"], (-0.0411 - r.noise_free) / sig, rtol=1e-9)
+    s = dis.noise_summary(rows)
+    assert s.fog_ids == ("fig12.fog.total.m50", "fig12.fog.total.p50")
+    fog = [x for x in rows if x.gyro == "FOG"]
+    assert_allclose(s.fog_probability,
+                    np.prod([math.erf(abs(x.z["sqrt_fs"]) / math.sqrt(2)) for x in fog]),
+                    rtol=1e-12)
+    assert "density_as_sigma" in s.ruled_out and "sqrt_fs" not in s.ruled_out
+    assert dis.noise_summary([x for x in rows if x.gyro == "MEMS"]) is None
+
+
+# --------------------------------------------------------------------------- presentation
+
+def test_summary_line_counts_independent_predictions(paper_study):
+    n = rc.summary_counts(paper_study.rows, paper_study.claims)
+    assert (n["predictions"], n["duplicates"], n["noise_dominated"], n["counted"]) == \
+        (17, 5, 2, 10)
+    assert (n["hits"], n["hits_in_digits"]) == (6, 4)
+    assert n["face"] == 0 and n["run"] == 20
+    line = rc.summary_line(paper_study.rows, paper_study.claims, paper_study.explanation)
+    assert "of the other 10 it hits 6 within 5 % and 4 inside their printed digits" in line
+    assert f"c = {paper_study.explanation.time_scale:.4f}" in line
+    assert "run under the paper's conditions" not in line
+    assert "not evaluated" not in line
+
+
+def test_notes_say_what_each_row_is(paper_study):
+    notes = rc.notes_of(paper_study)
+    assert notes["fig12.fog.total.m50"].count("noise-dominated") == 1
+    assert "not counted as a prediction" in notes["fig12.fog.total.p50"]
+    assert "duplicate of fig16.laser.scale.p50 (within noise)" in notes["fig13.laser.total.p50"]
+    assert "duplicate of fig14.mems.scale.p50 (mirror)" in notes["fig14.mems.scale.m50"]
+    assert notes["fig05.mems.bias"].startswith("face value is")
+    assert "fitted under H4" in notes["fig05.mems.bias"]
+    assert "inside the printed digits [-0.45, -0.35]" in notes["fig08.mems.scale"]
+    assert "the paper's figures disagree" in notes["fig09.fog.scale"]
+    assert "consistent extra factor" in notes["fig17.mems.accel.a50"]
+    assert "half their difference" in notes["fig11.mems.total.m50"]
+    assert "c = 0.3996" in notes["fig11.mems.total.m50"]
+    assert "pins c to 1e-3" not in notes["fig11.mems.total.m50"]
+
+
+def test_claim_notes_cite_the_verdicts_numbers(paper_study):
+    frame = rc.frame_of(paper_study)
+    claims = frame[frame.id.str.startswith("claim.")].set_index("id")
+    assert len(claims) == 6
+    v = paper_study.claims["claim.bias_orders"].numbers
+    assert f"{v['mems_over_fog']:.2f} orders" in claims.loc["claim.bias_orders", "note"]
+    # Table 1's densities read from the data, not typed
+    assert "FOG noise density 0.0084 exceeds the MEMS 0.0035" in \
+        claims.loc["claim.fig3_noise", "note"]
+    assert "ratio 1" in claims.loc["claim.three_axes", "note"]
+    nv = cmp.ClaimVerdict("claim.noise_orders", "not evaluated", {}, ("a", "b"))
+    assert rc.claim_note(nv).startswith("not evaluated: a, b")
+    assert rc.claim_note(cmp.ClaimVerdict("claim.other", "holds", {})) == ""
+
+
+def test_table_columns_carry_role_evidence_and_rounding(paper_study):
+    frame = rc.frame_of(paper_study).set_index("id")
+    r = frame.loc["fig14.mems.scale.p50"]
+    assert (r.published_low, r.published_high, r.printed) == (-2.5, -1.5, "-2")
+    assert r.explained_in_digits and r.explained_within_5pct
+    assert (r.role, r.evidence) == ("predicted", "independent")
+    r = frame.loc["fig16.laser.scale.p50"]
+    assert r.explained_within_5pct and not r.explained_in_digits
+    assert frame.loc["fig06.fog.bias", "role"] == "fitted"
+
+
+def test_conclusion_is_computed_from_the_face_value_column(paper_study):
+    text = rc.conclusion_markdown(paper_study)
+    nums = cmp.paper_numbers()
+    bias = [nums[i].value / cmp.model_deg(nums[i], Conventions()) for i in cmp.BIAS_IDS]
+    assert f"{min(bias):.3g} to {max(bias):.3g} for the bias numbers" in text
+    assert "lowest fig05.mems.bias" in text
+    assert "fig09.fog.scale 4.12 apart" in text
+    assert "0.19 and 0.41" not in text
+    e = paper_study.explanation
+    assert f"c = {e.time_scale:.4f}" in text
+    fits, loo = paper_study.cross_validation[e.hypothesis.name]
+    assert f"c = {fits[1].fit.time_scale:.4f}" in text
+    assert "left out as contradicting them" in text
+    assert "leave-one-out RMS log error decides" in text
+    assert "`fig11.mems.total.m50`" in text and "`fig08.mems.scale`" not in text
+
+
+def test_choice_text_for_each_outcome():
+    ch = cmp.choose_hypothesis({"A": 3}, {"A": 1}, {})
+    assert rc._choice_text(ch) == "A has the most hits (3)"
+    ch = cmp.choose_hypothesis({"A": 3, "B": 3}, {"A": 1, "B": 0}, {})
+    assert "fewest free factors" in rc._choice_text(ch)
+    ch = cmp.choose_hypothesis({"A": 3, "B": 3}, {"A": 1, "B": 1}, {"A": 0.5, "B": 0.5})
+    assert "complete tie" in rc._choice_text(ch)
+
+
+def test_conventions_text():
+    assert rc.conventions_text(H4) == "span = range, errors on the roll gyro only"
+    assert rc.conventions_text(cmp.HYPOTHESES[0]) == "Table 1 and the default conventions"
+    h = cmp.Hypothesis("X", "x", Conventions(disturbed_axes=(0, 1), noise="sqrt_half_fs"))
+    assert rc.conventions_text(h) == "errors on the roll, pitch gyros only, noise = sqrt_half_fs"
+
+
+def test_write_results_and_the_readme_block(paper_study, tmp_path):
+    readme = tmp_path / "README.md"
+    readme.write_text("x\n<!-- comparison-summary:start -->\nPREVIOUS\n"
+                      "<!-- comparison-summary:end -->\n")
+    summary = rc.write_results(paper_study, tmp_path / "comparison.csv", readme)
+    assert summary in readme.read_text() and "PREVIOUS" not in readme.read_text()
+    csv = pd.read_csv(tmp_path / "comparison.csv")
+    assert list(csv.columns) == list(rc.TABLE_COLUMNS) and len(csv) == 26
+    md = (tmp_path / "comparison.md").read_text()
+    assert f"**{summary}**" in md and "**evidence**" in md and "**role**" in md
+    hyp = pd.read_csv(tmp_path / "hypotheses.csv")
+    assert hyp.chosen.sum() == 1
+    assert hyp.loc[hyp.chosen, "hypothesis"].item() == paper_study.explanation.hypothesis.name
+    cv = pd.read_csv(tmp_path / "cross_validation.csv")
+    assert set(cv.fitted_on) == {"bias", "scale_factor", "leave-one-out"}
+    h3 = cv[(cv.hypothesis == H3.name)].set_index("fitted_on")
+    assert_allclose(h3.loc["bias", "time_scale"], 0.39826, rtol=2e-5)
+    assert_allclose(h3.loc["scale_factor", "time_scale"], 0.40069, rtol=2e-5)
+    # written twice: byte-identical
+    first = (tmp_path / "comparison.csv").read_bytes()
+    rc.write_results(paper_study, tmp_path / "comparison.csv", None)
+    assert (tmp_path / "comparison.csv").read_bytes() == first
+
+
+def test_plot_and_frames(paper_study):
+    fig = rc.plot_comparison(paper_study)
+    ax, bx = fig.axes[:2]
+    assert len(ax.get_yticklabels()) == 20
+    assert any("(dup)" in t.get_text() for t in ax.get_yticklabels())
+    assert len(bx.get_yticklabels()) == 3 * len(paper_study.explanation.choice.tied)
+    matplotlib.pyplot.close(fig)
+    assert len(rc.implied_frame(paper_study)) == 14
+    ov = rc.overview_frame(rc.frame_of(paper_study)).set_index("id")
+    assert ov.loc["fig11.mems.total.p50", "digits"] == "[-4.02165, -4.02155]"
+    assert ov.loc["claim.three_axes", "digits"] == ""
+    nf = rc.noise_frame(paper_study)
+    assert "z[sqrt_fs]" in nf.columns and len(nf) == 6
+
+
+def test_discrepancies_notebook_has_no_typed_winner():
+    nb = json.loads((ROOT / "notebooks" / "discrepancies.ipynb").read_text())
+    params = next("".join(c["source"]) for c in nb["cells"]
+                  if "parameters" in c.get("metadata", {}).get("tags", []))
+    for typed in ("H3", "H4", "explanation", "0.3983", "0.40"):
+        assert typed not in params
+    assert "figure_path" in params and "results_path" in params
+    code = "".join("".join(c["source"]) for c in nb["cells"] if c["cell_type"] == "code")
+    assert "write_results" in code and "readme_path" in code
