@@ -55,6 +55,9 @@ def main(argv=None):
     t0 = time.perf_counter()
     config = Config()
     config.KernelManager.transport = "ipc"
+    # the kernel's own log (e.g. "KeyboardInterrupt caught in kernel" when it is shut down) is
+    # not the notebook's: errors in cells reach us as papermill exceptions, reported below
+    config.NotebookClient.extra_arguments = ["--IPKernelApp.log_level=CRITICAL"]
     try:
         nb = pm.execute_notebook(str(src), str(tmp), parameters=params, kernel_name=args.kernel,
                                  cwd=str(src.parent), progress_bar=False, log_output=False,
