@@ -1,10 +1,17 @@
-"""Tests of gyro_attitude.sensitivity: the one-at-a-time sensitivity table (issue 5)."""
+"""Tests of gyro_attitude.sensitivity and its presentation, gyro_attitude.report.sensitivity."""
 
 import numpy as np
 import pytest
+from numpy.testing import assert_allclose
 
-from gyro_attitude import comparison, sensitivity, sensors
-from gyro_attitude.sensitivity import CHOICES, DEFAULTS, NUMERIC_IDS
+from gyro_attitude import paper, sensitivity, sensors
+from gyro_attitude.experiment import SimOptions
+from gyro_attitude.report import results as report_results
+from gyro_attitude.report import sensitivity as rs
+from gyro_attitude.sensitivity import CHOICES, NUMERIC_IDS
+from gyro_attitude.sensors import ErrorSources
+
+NOISY = [i for i in NUMERIC_IDS if sensitivity.is_noisy(i)]
 
 
 @pytest.fixture(scope="module")
@@ -12,81 +19,199 @@ def table():
     return sensitivity.sensitivity_table()
 
 
-def rows_of(table, id_, choice):
-    return [r for r in table if r["id"] == id_ and r["choice"] == choice]
+# --------------------------------------------------------------------------- the rule
+
+def test_verdict_rule_on_hand_computed_cases():
+    v = sensitivity.verdict
+    # 1.0 < 2 x 0.6 = 1.2: inside the noise; 1.5 >= 2 x 0.5 = 1.0: outside
+    assert v(1.0, 0.6, n_sigma=2) == "no effect"
+    assert v(1.5, 0.5, n_sigma=2) == "effect"
+    assert v(-1.5, 0.5, n_sigma=2) == "effect"
+    assert v(1.2, 0.6, n_sigma=2) == "effect"            # at the threshold: not below it
+    assert v(1.0, 0.6) == "no effect" and v(1.9, 0.6) == "effect"   # default 3 sigma: 1.8
+    assert v(0.0, 0.6) == "unchanged" and v(0.0, 0.0) == "unchanged"
+    # an exact method (standard error 0): rounding below 1e-9 of the value is no effect
+    assert v(1e-12, 0.0, default_value=10.0) == "no effect"       # 1e-12 < 1e-8
+    assert v(2e-8, 0.0, default_value=10.0) == "effect"
+    assert v(1e-12, 0.0, default_value=10.0, negligible_rel=0.0) == "effect"
+    for bad, match in ((dict(shift=np.nan, std_error=0.1), "shift"),
+                       (dict(shift=1.0, std_error=-0.1), "std_error"),
+                       (dict(shift=1.0, std_error=0.1, n_sigma=0.0), "n_sigma"),
+                       (dict(shift=1.0, std_error=0.1, negligible_rel=-1.0), "negligible_rel")):
+        with pytest.raises(ValueError, match=match):
+            v(**bad)
 
 
-def row(table, id_, choice, variant_value):
-    (r,) = [r for r in rows_of(table, id_, choice) if r["variant_value"] == variant_value]
-    return r
+def test_monte_carlo_estimates_by_hand():
+    # d = (2, 3, 1): mean 2, sample std 1, standard error 1 / sqrt(3)
+    m, se = sensitivity.paired_shift([3.0, 5.0, 4.0], [1.0, 2.0, 3.0])
+    assert_allclose([m, se], [2.0, 1.0 / np.sqrt(3.0)], rtol=1e-15)
+    # means 2.5 and 1; sample variances 5/3 and 2: se = sqrt(5/12 + 1)
+    m, se = sensitivity.independent_shift([1.0, 2.0, 3.0, 4.0], [0.0, 2.0])
+    assert_allclose([m, se], [1.5, np.sqrt(5.0 / 12.0 + 1.0)], rtol=1e-15)
+    assert sensitivity.spread_std_error(2.0, 9) == pytest.approx(0.5, rel=1e-15)  # 2/sqrt(16)
+    with pytest.raises(ValueError, match="variant, default"):
+        sensitivity.paired_shift([1.0, 2.0], [1.0, 2.0, 3.0])
+    with pytest.raises(ValueError, match="variant, default"):
+        sensitivity.independent_shift([1.0], [1.0, 2.0])
+    with pytest.raises(ValueError, match="n"):
+        sensitivity.spread_std_error(1.0, 1)
 
+
+# --------------------------------------------------------------------------- ensembles
+
+def test_common_random_numbers_give_exactly_zero_for_a_choice_that_does_not_act():
+    # noise on the roll gyro alone at zero rate: every update rotates about the roll axis, so
+    # the coning term (a cross product of increments) is exactly zero, on or off
+    opts = SimOptions().replace(disturbed_axes=(0,))
+    src = ErrorSources.only("noise")
+    on = sensitivity.ensemble_roll_deg("MEMS", 0.0, 0.0, src, opts, 5, 1.0)
+    off = sensitivity.ensemble_roll_deg("MEMS", 0.0, 0.0, src, opts.replace(coning=False), 5, 1.0)
+    assert np.all(on != 0)                                       # the noise is there
+    assert sensitivity.paired_shift(off, on) == (0.0, 0.0)
+    # independent draws (another seed) would not cancel
+    other = sensitivity.ensemble_roll_deg("MEMS", 0.0, 0.0, src, opts.replace(coning=False), 5,
+                                          1.0, rng=1)
+    assert sensitivity.paired_shift(other, on)[1] > 0
+
+
+def test_ensembles_share_draws_with_the_single_run_and_each_other():
+    i = "fig12.fog.total.m50"
+    opts = SimOptions()
+    five = sensitivity.case_ensemble_deg(i, opts, 5)
+    assert five.shape == (5,)
+    assert five[0] == paper.case_simulated_deg(i, opts)           # realisation 0: the seed's run
+    assert np.array_equal(sensitivity.case_ensemble_deg(i, opts, 3), five[:3])   # the pairing
+    assert len(np.unique(five)) == 5
+
+
+def test_common_random_numbers_scale_the_noise_part_under_another_noise_convention():
+    i = "fig12.fog.total.m50"
+    det = paper.case_closed_form_deg(i)
+    spec = sensors.get_gyro("FOG")
+    base = sensitivity.case_ensemble_deg(i, SimOptions(), 3) - det
+    s0 = sensors.noise_sigma_rps(spec, 1000.0)
+    for name in sensors.NOISE_CONVENTIONS:
+        ratio = sensors.noise_sigma_rps(spec, 1000.0, sensors.Conventions(noise=name)) / s0
+        part = sensitivity.case_ensemble_deg(i, SimOptions().replace(noise=name), 3) - det
+        # same draws, scaled sigma; the noise-free part's interaction with the noise leaves a
+        # relative residue of a few 1e-4 (the total is a rotation, not a sum)
+        assert_allclose(part / base, ratio, rtol=2e-3)
+
+
+# --------------------------------------------------------------------------- the table
 
 def test_table_has_every_id_choice_and_variant_with_the_default_first(table):
-    _, lists = sensitivity.resolve_variants()
-    assert len(table) == len(NUMERIC_IDS) * sum(len(v) for v in lists.values())
-    assert [r["id"] for r in table[::len(table) // len(NUMERIC_IDS)]] == list(NUMERIC_IDS)
+    lists = table.variants
+    per_id = sum(len(v) for c, v in lists.items() if c != "seed") + 1    # + the seed row
+    assert len(table.rows) == len(NUMERIC_IDS) * per_id
+    assert table.ids == NUMERIC_IDS and table.choices == CHOICES
     for i in NUMERIC_IDS:
         for c in CHOICES:
-            rs = rows_of(table, i, c)
-            assert [r["variant_value"] for r in rs] == list(lists[c])
-            assert rs[0]["is_default"] and not any(r["is_default"] for r in rs[1:])
-            assert rs[0]["value"] == rs[0]["default_value"] and rs[0]["rel_change"] == 0.0
-            assert len({r["method"] for r in rs}) == 1
-            assert all(np.isfinite(r["value"]) and r["unit"] == "deg" for r in rs)
-    assert len({r["quantity"] for r in table}) == len(table)
+            rs_ = table.rows_for(i, c)
+            if c == "seed":
+                assert len(rs_) == 1 and rs_[0].variant == table.n_seeds
+                continue
+            assert [r.variant for r in rs_] == list(lists[c])
+            assert rs_[0].is_default and not any(r.is_default for r in rs_[1:])
+            d = rs_[0]
+            assert d.verdict == "default" and d.shift == 0.0 and d.rel_change == 0.0
+            assert d.value == d.default_value
+            assert len({r.method for r in rs_}) == 1
+            assert len({r.default_value for r in rs_}) == 1
+            assert all(np.isfinite(r.value) and r.unit == "deg" for r in rs_)
+    rows = rs.table_rows(table)
+    assert len({r["quantity"] for r in rows}) == len(rows)
+    assert all(set(r) == set(rs.TABLE_COLUMNS) for r in rows)
 
 
 def test_methods_follow_the_rule():
     for i in NUMERIC_IDS:
+        noisy = sensitivity.is_noisy(i)
         for c in sensitivity.INTEGRATOR_CHOICES:
-            assert sensitivity.method_of(i, c) == "simulated"
-        for c in sensitivity.MODEL_CHOICES:
-            expected = "simulated" if sensitivity.is_noisy(i) else "closed form"
+            expected = ("independent ensembles" if c == "fs_hz" else "paired ensemble") \
+                if noisy else "simulated"
             assert sensitivity.method_of(i, c) == expected
-    assert sum(sensitivity.is_noisy(i) for i in NUMERIC_IDS) == 6   # the Figs. 11-13 totals
+        for c in sensitivity.MODEL_CHOICES:
+            expected = "closed form" if not noisy or c == "span" else "paired ensemble"
+            assert sensitivity.method_of(i, c) == expected
+        assert sensitivity.method_of(i, "seed") == ("seed spread" if noisy else "closed form")
+    assert len(NOISY) == 6                                         # the Figs. 11-13 totals
+    with pytest.raises(ValueError, match="choice"):
+        sensitivity.method_of(NUMERIC_IDS[0], "sample_rate")
 
 
-def test_default_variant_reproduces_case_simulated_deg_exactly(table):
-    # batched noise-free groups and one-by-one noisy runs alike
-    for i in NUMERIC_IDS:
-        assert row(table, i, "fs_hz", DEFAULTS["fs_hz"])["value"] == \
-            comparison.case_simulated_deg(i)
+def test_sample_rate_does_not_move_the_mean_of_a_total(table):
+    # another sample rate is another set of draws: compared over independent ensembles, the
+    # mean does not move beyond its Monte Carlo error, and that error is what the theory says
+    for i in NOISY:
+        sigma = table.noise_sigma_deg[i]
+        for r in table.rows_for(i, "fs_hz")[1:]:
+            assert r.method == "independent ensembles" and r.n_runs == table.n_seeds
+            assert r.verdict == "no effect", (i, r.variant, r.shift, r.mc_std_error)
+            # se of a difference of two means of n: sigma sqrt(2 / n), from sample variances
+            assert_allclose(r.mc_std_error, sigma * np.sqrt(2.0 / table.n_seeds), rtol=0.4)
+            # the mean at the variant against the noise-free part: within 4 of its own errors
+            assert abs(r.value - table.deterministic_deg[i]) < 4 * sigma / np.sqrt(table.n_seeds)
 
 
-def test_simulated_variants_reproduce_case_simulated_deg_exactly(table):
-    cases = [("fig09.fog.scale", "fs_hz", 100.0, dict(fs_hz=100.0)),
-             ("fig05.mems.bias", "minor_steps", 8, dict(minor_steps=8)),
-             ("fig16.laser.scale.p50", "taylor_order", 2, dict(taylor_order=2)),
-             ("fig12.fog.total.m50", "noise", "sqrt_bandwidth", dict(noise="sqrt_bandwidth")),
-             ("fig11.mems.total.p50", "disturbed_axes", (0,), dict(disturbed_axes=(0,))),
-             ("fig13.laser.total.m50", "seed", 3, dict(seed=3))]
-    for i, c, v, kw in cases:
-        assert row(table, i, c, v)["value"] == comparison.case_simulated_deg(i, **kw), (i, c)
-
-
-def test_closed_form_variants_are_case_closed_form_deg(table):
-    r = row(table, "fig05.mems.bias", "span", "range")
-    assert r["method"] == "closed form"
-    assert r["value"] == comparison.case_closed_form_deg("fig05.mems.bias",
-                                                         sensors.Conventions(span="range"))
-    assert r["default_value"] == comparison.case_closed_form_deg("fig05.mems.bias")
-
-
-def test_deterministic_id_does_not_move_with_the_noise_seed(table):
-    i = "fig05.mems.bias"
-    rs = rows_of(table, i, "seed")
-    assert len(rs) == len(sensitivity.DEFAULT_VARIANTS["seed"])
-    assert all(r["value"] == rs[0]["value"] and r["rel_change"] == 0.0 for r in rs)
-    # and by simulation too: the noise term is off, so the seed cannot enter
-    ref = comparison.case_simulated_deg(i, seed=0)
-    assert all(comparison.case_simulated_deg(i, seed=s) == ref for s in (1, 7, 123))
-
-
-def test_noisy_id_moves_with_the_seed_by_about_its_noise_sigma(table):
+def test_paired_rows_recompute_from_the_ensembles(table):
     i = "fig12.fog.total.m50"
-    values = np.array([r["value"] for r in rows_of(table, i, "seed")])
-    sigma = comparison.case_noise_sigma_deg(i)
-    assert 0.4 * sigma < values.std(ddof=1) < 2.0 * sigma
+    default = sensitivity.case_ensemble_deg(i, SimOptions(), table.n_seeds)
+    assert table.reference_deg[i] == pytest.approx(default.mean(), rel=1e-15)
+    opts = SimOptions().replace(noise="sqrt_bandwidth")
+    var = sensitivity.case_ensemble_deg(i, opts, table.n_paired)
+    shift, se = sensitivity.paired_shift(var, default[:table.n_paired])
+    r = table.row(i, "noise", "sqrt_bandwidth")
+    assert (r.shift, r.mc_std_error, r.n_runs) == (shift, se, table.n_paired)
+    assert r.value == pytest.approx(default.mean() + shift, rel=1e-15)
+    assert r.noise_sigma == paper.case_noise_sigma_deg(i, opts.conventions)
+    # the noise convention moves where one realisation lands, not the mean
+    for j in NOISY:
+        for r in table.rows_for(j, "noise")[1:]:
+            assert r.verdict == "no effect" and r.mc_std_error > 0
+
+
+def test_a_choice_that_does_not_act_on_a_total_is_exactly_unchanged(table):
+    # the laser's 500 Hz band reaches the Nyquist frequency at 1 kHz: the band limit leaves the
+    # samples alone, and the paired realisations cancel exactly
+    for i in ("fig13.laser.total.m50", "fig13.laser.total.p50"):
+        r = table.row(i, "bandlimit", True)
+        assert r.method == "paired ensemble"
+        assert (r.shift, r.mc_std_error, r.verdict) == (0.0, 0.0, "unchanged")
+
+
+def test_noise_seed_is_reported_as_a_spread_against_the_closed_form_sigma(table):
+    for i in NUMERIC_IDS:
+        (r,) = table.rows_for(i, "seed")
+        if i in NOISY:
+            sigma = paper.case_noise_sigma_deg(i)
+            assert r.verdict == "noise spread" and r.default_value == sigma
+            assert r.value == table.spread_deg[i] > 0
+            # the sample std of 30 normal values: standard error sigma / sqrt(58) ~ 0.13 sigma
+            assert_allclose(r.mc_std_error, sigma / np.sqrt(2 * (table.n_seeds - 1)), rtol=1e-12)
+            assert abs(r.value - sigma) < 3 * r.mc_std_error
+        else:
+            assert (r.value, r.default_value, r.verdict) == (0.0, 0.0, "unchanged")
+
+
+def test_default_rows_of_the_noise_free_ids_are_exact(table):
+    for i in NUMERIC_IDS:
+        if i in NOISY:
+            continue
+        assert table.row(i, "fs_hz", 1000.0).value == paper.case_simulated_deg(i)
+        assert table.row(i, "span", "full").value == paper.case_closed_form_deg(i)
+        assert table.reference_deg[i] == paper.case_closed_form_deg(i)
+
+
+def test_simulated_variants_reproduce_single_runs_exactly(table):
+    cases = [("fig09.fog.scale", "fs_hz", 100.0), ("fig05.mems.bias", "minor_steps", 8),
+             ("fig16.laser.scale.p50", "taylor_order", 2), ("fig17.mems.accel.a50", "coning",
+                                                             False)]
+    for i, c, v in cases:
+        r = table.row(i, c, v)
+        assert r.method == "simulated"
+        assert r.value == paper.case_simulated_deg(i, SimOptions().replace(**{c: v})), (i, c)
 
 
 def test_span_convention_changes_a_bias_id_by_the_factor_two_closed_form(table):
@@ -95,137 +220,197 @@ def test_span_convention_changes_a_bias_id_by_the_factor_two_closed_form(table):
     for i in ("fig05.mems.bias", "fig06.fog.bias", "fig07.laser.bias"):
         # exactly 2 when only the roll gyro carries the bias: a rotation about the roll axis
         # (up to absolute rounding, ~1e-16 rad: the laser's error is only 3e-7 rad)
-        a = comparison.case_closed_form_deg(i, full.replace(**roll_only))
-        b = comparison.case_closed_form_deg(i, half.replace(**roll_only))
+        a = paper.case_closed_form_deg(i, full.replace(**roll_only))
+        b = paper.case_closed_form_deg(i, half.replace(**roll_only))
         assert a == pytest.approx(2.0 * b, rel=1e-12, abs=1e-13)
         # with the bias on all three axes the run is a rotation by sqrt(3) |B| t about a tilted
         # axis and the roll angle is not linear in B: the factor departs from 2 by a relative
         # amount below that angle (in rad)
-        angle = np.sqrt(3) * abs(sensors.bias_rps(sensors.get_gyro(comparison.CASES[i].gyro),
-                                                  full)) * comparison.PAPER_DURATION_S
-        ratio = comparison.case_closed_form_deg(i, full) / comparison.case_closed_form_deg(i, half)
+        c = paper.published()[i]
+        angle = np.sqrt(3) * abs(sensors.bias_rps(sensors.get_gyro(c.gyro), full)) * c.t_s
+        ratio = paper.case_closed_form_deg(i, full) / paper.case_closed_form_deg(i, half)
         assert 0 < ratio / 2 - 1 < angle
-        rel = row(table, i, "span", "range")["rel_change"]
-        assert rel == pytest.approx(1 / ratio - 1, rel=1e-12)
-    assert row(table, "fig07.laser.bias", "span", "range")["rel_change"] == \
-        pytest.approx(-0.5, abs=1e-6)
+        r = table.row(i, "span", "range")
+        assert r.method == "closed form" and r.verdict == "effect"
+        assert r.value == paper.case_closed_form_deg(i, half)
+        assert r.rel_change == pytest.approx(1 / ratio - 1, rel=1e-12)
+    # a total: the span changes its noise-free part, computed in closed form
+    r = table.row("fig11.mems.total.m50", "span", "range")
+    assert (r.method, r.n_runs, r.mc_std_error) == ("closed form", 0, 0.0)
+    assert r.shift == paper.case_closed_form_deg("fig11.mems.total.m50", half) - \
+        paper.case_closed_form_deg("fig11.mems.total.m50")
 
+
+def test_band_limit_passes_the_constant_noise_free_runs_unchanged():
+    # the reason the band-limit variant of a noise-free id is its closed form; a steady-state
+    # start passes a constant rate at any length, so 1 s records suffice
+    on = SimOptions().replace(bandlimit=True)
+    for i in NUMERIC_IDS:
+        if i not in NOISY:
+            assert_allclose(paper.case_simulated_deg(i, on, duration_s=1.0),
+                            paper.case_simulated_deg(i, duration_s=1.0), rtol=1e-12, atol=0)
+
+
+def test_integrator_choices_leave_noise_free_ids_at_rounding_level(table):
+    for i in NUMERIC_IDS:
+        if i not in NOISY:
+            for c in sensitivity.INTEGRATOR_CHOICES:
+                for r in table.rows_for(i, c)[1:]:
+                    assert r.verdict in ("no effect", "unchanged"), (i, c, r.variant)
+                    assert abs(r.rel_change) < sensitivity.NEGLIGIBLE_REL
+
+
+# --------------------------------------------------------------------------- Taylor truncation
 
 def test_taylor_truncation_angle_matches_its_series_and_the_direct_formula():
     for phi in (0.5, 0.1, 0.01):
         for order in (2, 4):
             q = sensitivity.attitude.quaternion_increments(np.array([phi, 0.0, 0.0]), order)
             direct = 2 * np.arctan2(np.linalg.norm(q[:3]), q[3])
-            assert sensitivity.taylor_update_angle_rad(phi, order) == pytest.approx(direct,
-                                                                                    rel=1e-15)
+            assert_allclose(sensitivity.taylor_update_angle_rad(phi, order), direct, rtol=1e-15)
     # the leading term of the order-2 excess, computed without cancellation at a tiny angle
     phi = 3.5e-3
     excess = sensitivity.taylor_drift_deg(np.degrees(phi), 1.0, 1.0, 1, 2) * np.pi / 180
-    assert excess == pytest.approx(phi ** 5 / 480, rel=1e-5)
+    assert_allclose(excess, phi ** 5 / 480, rtol=1e-5)       # next term is O(phi^2) smaller
     assert sensitivity.taylor_update_angle_rad(0.3, None) == 0.3
 
 
 def test_taylor_order_changes_a_constant_rate_result_by_the_truncation_error(table):
     i = "fig14.mems.scale.p50"   # scale factor only: rotations about the roll axis alone
     # coarse steps (4 deg per update) so that the truncation stands far above rounding
-    kw = dict(fs_hz=100.0, minor_steps=8)
-    exact = comparison.case_simulated_deg(i, **kw)
+    coarse = SimOptions(fs_hz=100.0, minor_steps=8)
+    exact = paper.case_simulated_deg(i, coarse)
     for order, rel in ((2, 1e-6), (4, 1e-2)):
-        change = comparison.case_simulated_deg(i, taylor_order=order, **kw) - exact
-        predicted = sensitivity.taylor_change_deg(i, order, **kw)
-        assert change == pytest.approx(predicted, rel=rel)
-    assert abs(sensitivity.taylor_change_deg(i, 2, **kw)) > 1e3 * abs(
-        sensitivity.taylor_change_deg(i, 4, **kw))          # order 4: far smaller
+        change = paper.case_simulated_deg(i, coarse.replace(taylor_order=order)) - exact
+        predicted = sensitivity.taylor_change_deg(i, order, options=coarse)
+        assert_allclose(change, predicted, rtol=rel)
+    assert abs(sensitivity.taylor_change_deg(i, 2, options=coarse)) > 1e3 * abs(
+        sensitivity.taylor_change_deg(i, 4, options=coarse))     # order 4: far smaller
     # at the defaults (0.2 deg per update) the table's change is that same truncation error
-    r = row(table, i, "taylor_order", 2)
+    r = table.row(i, "taylor_order", 2)
     predicted = sensitivity.taylor_change_deg(i, 2)
-    assert abs(predicted / r["default_value"]) < 1e-11
-    assert r["value"] - r["default_value"] == pytest.approx(predicted, abs=1e-12)
+    assert abs(predicted / r.default_value) < 1e-11
+    assert_allclose(r.shift, predicted, atol=1e-12)               # rounding of a 5 deg run
+    with pytest.raises(ValueError, match="scale-factor-only"):
+        sensitivity.taylor_change_deg("fig05.mems.bias", 2)
 
 
-def test_band_limit_passes_the_constant_noise_free_runs_unchanged():
-    # the reason the band-limit variant of a noise-free id is its closed form
-    for i in NUMERIC_IDS:
-        if not sensitivity.is_noisy(i):
-            on = comparison.case_simulated_deg(i, bandlimit=True)
-            assert on == pytest.approx(comparison.case_simulated_deg(i), rel=1e-12, abs=0)
+# --------------------------------------------------------------------------- matrix and prose
 
-
-def test_noise_convention_scales_the_noise_part_of_a_total(table):
-    i = "fig12.fog.total.m50"
-    spec = sensors.get_gyro("FOG")
-    det = comparison.case_closed_form_deg(i)
-    base = row(table, i, "noise", "sqrt_fs")["value"] - det
-    s0 = sensors.noise_sigma_rps(spec, DEFAULTS["fs_hz"])
-    for name in sensors.NOISE_CONVENTIONS:
-        ratio = sensors.noise_sigma_rps(spec, DEFAULTS["fs_hz"],
-                                        sensors.Conventions(noise=name)) / s0
-        part = row(table, i, "noise", name)["value"] - det
-        assert part / base == pytest.approx(ratio, rel=2e-3)   # same draws, scaled sigma
-
-
-def test_integrator_choices_leave_noise_free_ids_at_rounding_level(table):
+def test_max_abs_change_keeps_effects_only(table):
     mc = sensitivity.max_abs_change(table)
-    for k, i in enumerate(mc["ids"]):
-        if not sensitivity.is_noisy(i):
-            for c in sensitivity.INTEGRATOR_CHOICES:
-                assert mc["matrix"][k, mc["choices"].index(c)] < sensitivity.NEGLIGIBLE_REL
-
-
-def test_max_abs_change_picks_the_largest_variant(table):
-    mc = sensitivity.max_abs_change(table)
-    k, j = mc["ids"].index("fig06.fog.bias"), mc["choices"].index("span")
-    assert mc["matrix"][k, j] == pytest.approx(0.5, rel=1e-4)   # see the span test
-    assert mc["variant"][k, j] == "range" and mc["signed"][k, j] < 0
-    assert mc["matrix"][k, mc["choices"].index("seed")] == 0.0
-    assert mc["matrix"].shape == (len(NUMERIC_IDS), len(CHOICES))
+    assert mc.magnitude.shape == (len(NUMERIC_IDS), len(CHOICES))
+    k, j = mc.ids.index("fig06.fog.bias"), mc.choices.index("span")
+    assert mc.magnitude[k, j] == pytest.approx(0.5, rel=1e-4)     # see the span test
+    assert mc.variant[k, j] == "range" and mc.signed[k, j] < 0 and mc.verdict[k, j] == "effect"
+    s = mc.choices.index("seed")
+    f = mc.choices.index("fs_hz")
+    for k, i in enumerate(mc.ids):
+        if i in NOISY:
+            # the seed column: the relative noise spread; sample rate: no effect, drawn as 0
+            assert mc.verdict[k, s] == "noise spread"
+            assert mc.magnitude[k, s] == pytest.approx(
+                table.spread_deg[i] / abs(table.reference_deg[i]), rel=1e-15)
+            assert mc.verdict[k, f] == "no effect" and mc.magnitude[k, f] == 0.0
+        else:
+            assert mc.verdict[k, s] == "unchanged" and mc.magnitude[k, s] == 0.0
 
 
 def test_what_we_see_names_robust_and_hinging_ids_with_numbers(table):
-    md = sensitivity.what_we_see_markdown(table)
+    md = rs.what_we_see_markdown(table)
     robust = md.split("**Hinges on a choice**")[0]
-    hinge = md.split("**Hinges on a choice**")[1].split("**By choice**")[0]
+    hinge = md.split("**Hinges on a choice**")[1].split("**Noise, not a sensitivity**")[0]
     assert "`fig14.mems.scale.p50`" in robust and "`fig14.mems.scale.p50`" not in hinge
     assert "`fig06.fog.bias` (-0.0051 deg): span = range: -50 %" in hinge
-    assert "noise seed" in hinge and "sigma" in hinge
+    assert "sample rate" not in hinge                  # the old noise artefact is gone
+    noise = md.split("**Noise, not a sensitivity**")[1].split("**By choice**")[0]
+    n_fs = sum(len(table.rows_for(i, "fs_hz")) - 1 for i in NOISY)
+    assert f"sample rate: {n_fs} of {n_fs} variants have no effect on the mean" in noise
+    assert f"over {table.n_seeds} realisations" in noise
+    assert "3 Monte Carlo standard errors" in md and "root seed 0" in md
     # a stricter threshold moves ids from robust to hinging
-    strict = sensitivity.what_we_see_markdown(table, robust_rel=1e-3)
-    assert "fig05.mems.accel" in strict.split("**Hinges on a choice**")[1].split("**By")[0]
+    strict = rs.what_we_see_markdown(table, robust_rel=1e-3)
+    assert "fig05.mems.accel" in strict.split("**Hinges on a choice**")[1].split("**Noise")[0]
+
+
+def test_conditions_state_a_non_default_base(table):
+    small = sensitivity.sensitivity_table(
+        {c: [] for c in CHOICES if c != "seed"}, ids=["fig07.laser.bias"],
+        options=SimOptions(seed=3).replace(span="range"), n_seeds=4, n_paired=2)
+    text = rs.conditions_markdown(small)
+    assert "span = 'range'" in text and "root seed 3" in text
+    assert "ids with noise are ensembles" not in text          # none here
+    assert small.row("fig07.laser.bias", "span", "range").is_default
 
 
 def test_heatmap_has_a_log_colour_scale_and_labelled_axes(table):
     import matplotlib.pyplot as plt
     from matplotlib.colors import LogNorm
-    fig = sensitivity.plot_heatmap(table)
+    fig = rs.plot_heatmap(table)
     ax = fig.axes[0]
     assert isinstance(ax.images[0].norm, LogNorm)
+    assert ax.images[0].norm.vmin == sensitivity.NEGLIGIBLE_REL
     assert ax.get_xlabel() and ax.get_ylabel()
-    assert [t.get_text() for t in ax.get_yticklabels()] == list(NUMERIC_IDS)
+    labels = ax.get_yticklabels()
+    assert [t.get_text() for t in labels] == list(NUMERIC_IDS)
+    assert {t.get_text() for t in labels if t.get_fontstyle() == "italic"} == set(NOISY)
+    texts = [t.get_text() for t in ax.texts]
+    assert "–" in texts and any(t.startswith("±") for t in texts)
     plt.close(fig)
 
 
-def test_resolve_variants_adds_the_default_and_validates():
-    base, lists = sensitivity.resolve_variants({"minor_steps": [1, 8], "seed": [5]}, seed=2)
-    assert lists["minor_steps"] == (4, 1, 8)
-    assert lists["seed"] == (2, 5) and base["seed"] == 2
-    assert lists["noise"] == tuple(sensors.NOISE_CONVENTIONS)
+def test_table_rows_write_and_read_back(table, tmp_path):
+    path = report_results.write_table(tmp_path / "s.csv", rs.table_rows(table),
+                                      columns=rs.TABLE_COLUMNS)
+    back = report_results.read_table(path)
+    assert tuple(back.columns) == rs.TABLE_COLUMNS and len(back) == len(table.rows)
+    r = back[back["quantity"] == "fig12.fog.total.m50.fs_hz=100 Hz"].iloc[0]
+    row = table.row("fig12.fog.total.m50", "fs_hz", 100.0)
+    assert_allclose([r["value"], r["mc_std_error"]], [row.value, row.mc_std_error], rtol=1e-9)
+    assert r["verdict"] == "no effect" and r["method"] == "independent ensembles"
+    assert rs.variant_label("seed", 30) == "30 realisations"
+    assert rs.variant_label("disturbed_axes", (0,)) == "(0,)"
     with pytest.raises(ValueError, match="choice"):
-        sensitivity.resolve_variants({"sample_rate": [100.0]})
-    with pytest.raises(ValueError, match="noise"):
-        sensitivity.resolve_variants({"noise": ["sqrt_2fs"]})
-    with pytest.raises(ValueError, match="minor steps"):
-        sensitivity.resolve_variants({"minor_steps": [3]})        # 10,000 samples / 3
-    with pytest.raises(ValueError, match="fs_hz"):
-        sensitivity.resolve_variants({"fs_hz": [100.05]})         # not a whole sample count
-    with pytest.raises(ValueError, match="list"):
-        sensitivity.resolve_variants({"span": "range"})
-    with pytest.raises(ValueError, match="ids"):
-        sensitivity.sensitivity_table(ids=["fig99.x.bias"])
+        rs.variant_label("sample_rate", 1.0)
+
+
+# --------------------------------------------------------------------------- validation
+
+def test_resolve_variants_adds_the_default_and_validates():
+    lists = sensitivity.resolve_variants({"minor_steps": [1, 8]},
+                                         SimOptions().replace(noise="sqrt_half_fs"))
+    assert lists["minor_steps"] == (4, 1, 8) and lists["seed"] == ()
+    assert lists["noise"][0] == "sqrt_half_fs"
+    assert set(lists["noise"]) == set(sensors.NOISE_CONVENTIONS)
+    for bad, match in (({"sample_rate": [100.0]}, "choice"), ({"noise": ["sqrt_2fs"]}, "noise"),
+                       ({"minor_steps": [3]}, "minor steps"),         # 10,000 samples / 3
+                       ({"fs_hz": [100.05]}, "fs_hz"),                # not a whole sample count
+                       ({"fs_hz": ["fast"]}, "fs_hz"), ({"span": "range"}, "list"),
+                       ({"disturbed_axes": [5]}, "disturbed_axes"), ({"seed": [1, 2]}, "n_seeds")):
+        with pytest.raises(ValueError, match=match):
+            sensitivity.resolve_variants(bad)
+    with pytest.raises(ValueError, match="options"):
+        sensitivity.resolve_variants(None, {"fs_hz": 100.0})
+
+
+def test_sensitivity_table_validates_its_arguments():
+    for kw, match in ((dict(ids=["fig99.x.bias"]), "ids"), (dict(ids=[]), "ids"),
+                      (dict(n_seeds=1), "n_seeds"), (dict(n_paired=40), "n_paired"),
+                      (dict(n_sigma=0.0), "n_sigma"), (dict(negligible_rel=-1.0),
+                                                       "negligible_rel"),
+                      (dict(duration_s=-1.0), "duration_s")):
+        with pytest.raises(ValueError, match=match):
+            sensitivity.sensitivity_table(**kw)
+    with pytest.raises(ValueError, match="variant"):
+        sensitivity.sensitivity_table(ids=["fig07.laser.bias"]).row("fig07.laser.bias", "span",
+                                                                    "half")
 
 
 def test_small_table_for_a_subset_is_consistent_with_the_full_one(table):
+    # each variant's draws depend on the root seed and its own sample rate only
     ids = ["fig07.laser.bias", "fig13.laser.total.p50"]
-    small = sensitivity.sensitivity_table({"fs_hz": [500.0], "seed": [4]}, ids=ids)
-    for r in small:
-        full = row(table, r["id"], r["choice"], r["variant_value"])
-        assert r["value"] == full["value"] and r["rel_change"] == full["rel_change"]
+    small = sensitivity.sensitivity_table({"fs_hz": [500.0], "coning": [False]}, ids=ids)
+    for r in small.rows:
+        full = table.row(r.id, r.choice, r.variant)
+        assert (r.value, r.shift, r.mc_std_error, r.verdict) == \
+            (full.value, full.shift, full.mc_std_error, full.verdict)

@@ -1,94 +1,134 @@
-"""How much each reproduced number depends on what the paper does not say (issue 5).
+"""How much each reproduced number depends on what the paper does not say.
 
 The paper states neither its sample rate, nor its minor steps per attitude update, nor its Taylor
-truncation order, nor how it turned the noise density into samples, nor what "span" means in
-"bias in percent of span" beyond a phrase, nor which gyros of the triad carried the errors, nor
-whether its model had dynamics or a coning term, nor its noise realisation. This module varies
-each of those choices **one at a time** from the library defaults and recomputes every numeric
-id of data/published.csv (comparison.CASES), so a reader sees which conclusions survive any
+truncation order (Eqs. 22-23), nor how it turned the noise density of Table 1 into samples, nor
+what "span" means in "bias in percent of span" beyond a phrase, nor which gyros of the triad
+carried the errors of Eq. 1, nor whether its model had dynamics or a coning term (Eqs. 14-19),
+nor its noise realisation. This module varies each of those choices **one at a time** from a
+base configuration (a SimOptions, by default the library's) and recomputes every numeric id of
+data/published.csv (paper.published), so that a reader sees which conclusions survive any
 reasonable choice and which hinge on one.
 
-How each value is computed
---------------------------
-Integrator choices (``fs_hz``, ``minor_steps``, ``taylor_order``, ``coning``)
-    simulated for every id: the closed forms assume an exact integrator, which is what these
-    choices test. Noise-free ids sharing a gyro and error sources run as one batch
-    (experiment.simulate over a batch of profiles); ids with noise run one by one through
-    comparison.case_simulated_deg, so each has exactly the realisation of that function.
-Model choices (``noise``, ``span``, ``disturbed_axes``, ``bandlimit``, ``seed``)
-    ids with noise (the "total" ids of Figs. 11-13): simulated, one by one.
-    noise-free ids: exact closed form (comparison.case_closed_form_deg). ``span`` and
-    ``disturbed_axes`` change only deterministic terms, which the closed form has exactly;
-    ``noise`` and ``seed`` act on a term that is off; a band limit started in steady state passes
-    the constant rates of these runs unchanged (tests/test_sensitivity.py checks that by
-    simulation), so the closed form is the same as for the default.
-A relative change is always taken against the default computed **by the same method**, so a
-closed-form value is never compared with a simulated one (they differ by rounding, ~1e-11).
+Noise-free ids and ids with noise
+---------------------------------
+Most ids have every noise term off: their value is deterministic. The all-error totals of
+Figs. 11-13 carry the noise nu of Eq. 1, so one simulation is one draw of a random number.
+For them a choice is judged by the shift it causes in the **mean** of the number, separated from
+the noise, and the noise itself is reported as a spread, never as a sensitivity.
+
+How each value is computed (``method``)
+---------------------------------------
+"closed form"
+    paper.case_closed_form_deg, the exact noise-free value (closed_form.exact_constant_error_deg).
+    Model choices on noise-free ids: ``span`` and ``disturbed_axes`` change only deterministic
+    terms, which the closed form has exactly; ``noise`` acts on a term that is off; a band limit
+    started in steady state passes the constant rates of these runs unchanged (the tests check
+    that by simulation). On the ids with noise, ``span``, which changes the bias B alone: the
+    closed form of the deterministic part.
+"simulated"
+    Integrator choices (``fs_hz``, ``minor_steps``, ``taylor_order``, ``coning``) on noise-free
+    ids: one deterministic simulation (the closed forms assume an exact integrator, which is
+    what these choices test). Ids sharing a gyro and error sources run as one batch.
+"paired ensemble"
+    Choices that act on the runs with noise but keep the sample count (``minor_steps``,
+    ``taylor_order``, ``coning``, ``noise``, ``disturbed_axes``, ``bandlimit``): common random
+    numbers. The default and the variant are simulated with the same Generator seed and the same
+    sample count, so they see the same standard-normal draws; the shift is the mean of the
+    n_paired paired differences d_j = x_j(variant) - x_j(default), its Monte Carlo standard error
+    std(d) / sqrt(n_paired). A choice that does not act gives d_j = 0 exactly.
+"independent ensembles"
+    ``fs_hz`` on the ids with noise: another sample rate is another number of draws, so no
+    pairing exists. n_seeds realisations at the variant (an independent stream) against the
+    n_seeds of the default; shift = difference of the means, standard error
+    sqrt(s_v^2 / n_v + s_d^2 / n_d).
+"seed spread"
+    ``seed`` on the ids with noise: the seed is the realisation itself. The row reports the
+    standard deviation of the number over the n_seeds realisations of the default against the
+    closed-form noise sigma (paper.case_noise_sigma_deg), not a shift.
+
+The default value of an id with noise is the mean of its n_seeds default realisations (one
+vectorised simulate call with a leading batch axis (n_seeds, n_samples, 3) and one Generator
+seeded with options.seed, so realisation 0 is paper.case_simulated_deg's run); a relative change
+is always taken against the default computed by the same method.
+
+The verdict rule
+----------------
+"default"
+    the reference row of each choice.
+"unchanged"
+    shift exactly 0.
+"no effect"
+    |shift| < n_sigma x mc_std_error (NO_EFFECT_SIGMAS = 3 by default: the shift is within the
+    Monte Carlo noise), or |shift| < NEGLIGIBLE_REL x |default| (floating-point rounding and
+    truncation errors of that size).
+"effect"
+    otherwise.
+"noise spread"
+    the seed row of an id with noise.
+A value **hinges** on a choice when some variant has the verdict "effect" and moves it by
+ROBUST_REL (1 %) or more; it is **robust** otherwise.
 
 API
 ---
-CHOICES, CHOICE_LABELS, INTEGRATOR_CHOICES, MODEL_CHOICES
-    The varied choices, their plot labels, and how each is computed (see above).
-DEFAULTS, DEFAULT_VARIANTS
-    The default of each choice (experiment.DEFAULT_FS_HZ and experiment.run_options' defaults)
-    and the variants tried by default.
-ROBUST_REL, NEGLIGIBLE_REL
-    1 %: a value is robust if no choice moves it by as much; 1e-9: below it a change is
-    negligible (floating-point rounding, or a truncation error of that size).
-TABLE_COLUMNS
-    Columns of results/sensitivity.csv (report.write_rows(..., columns=TABLE_COLUMNS)).
-NUMERIC_IDS, is_noisy, method_of, variant_label, resolve_variants
-    The ids, which carry noise, how an (id, choice) is computed, printable variants, and the
-    validated variant lists.
-sensitivity_table
-    The tidy table: one row per (id, choice, variant) with value, default and relative change.
-max_abs_change
-    Largest |relative change| per id and choice (the heat map's matrix) and the variant behind it.
-plot_heatmap
-    Heat map ids x choices of max_abs_change, log colour scale, house style.
-what_we_see_markdown
-    The computed conclusion: robust ids, ids that hinge on a choice (which, and by how much),
-    and a summary per choice.
+CHOICES, INTEGRATOR_CHOICES, MODEL_CHOICES
+    The varied choices (SimOptions fields, Conventions fields, and the seed).
+METHODS, VERDICTS
+    The method names (CLOSED_FORM, SIMULATED, PAIRED, INDEPENDENT, SPREAD) and the verdict
+    names (DEFAULT, UNCHANGED, NO_EFFECT, EFFECT, NOISE_SPREAD) above.
+DEFAULT_VARIANTS, N_SEEDS, N_PAIRED, NO_EFFECT_SIGMAS, ROBUST_REL, NEGLIGIBLE_REL
+    The variants tried by default and the rule's constants.
+NUMERIC_IDS, is_noisy, method_of, base_values, resolve_variants
+    The ids, which carry noise, how an (id, choice) is computed, the base value of each choice,
+    and the validated variant lists.
+verdict, paired_shift, independent_shift, spread_std_error
+    The rule, and the Monte Carlo estimates it is applied to.
+ensemble_roll_deg, case_ensemble_deg
+    Final roll errors of a batch of noise realisations (one simulate call).
+SensitivityRow, SensitivityResult, sensitivity_table
+    One (id, choice, variant) value with its shift, standard error and verdict; the whole table.
+ChangeMatrix, max_abs_change
+    Largest |relative change| judged an effect, per id and choice (the heat map's numbers).
 taylor_update_angle_rad, taylor_drift_deg, taylor_change_deg
-    The angle a Taylor-truncated, renormalised update rotates through; the angle error a
-    constant-rate run accumulates because of it; and the change it predicts for a scale-factor-
-    only id (the truncation error the Taylor-order rows are judged by).
+    The angle a Taylor-truncated, renormalised update (Eqs. 22-25) rotates through; the angle
+    error a constant-rate run accumulates because of it; and the change it predicts for a
+    scale-factor-only id (the truncation error the Taylor-order rows are judged by).
 """
 
 from __future__ import annotations
 
-import inspect
+from dataclasses import dataclass
 from typing import Any, Iterable, Mapping, Sequence
 
 import numpy as np
 
-from . import attitude, comparison, experiment
-from .comparison import CASES, PAPER_DURATION_S, case_closed_form_deg, case_simulated_deg
-from .experiment import DEFAULT_FS_HZ, constant_profile, n_samples, run_options, simulate
-from .sensors import (NOISE_CONVENTIONS, Conventions, ErrorSources, get_gyro,
+from . import attitude, paper
+from ._validate import check_count, check_positive
+from .experiment import SimOptions, constant_profile, n_samples, simulate
+from .sensors import (NOISE_CONVENTIONS, ErrorSources, GyroSpec, get_gyro,
                       scale_factor_error)
 from .units import DEG, RAD
 
-__all__ = ["CHOICES", "CHOICE_LABELS", "INTEGRATOR_CHOICES", "MODEL_CHOICES", "DEFAULTS",
-           "DEFAULT_VARIANTS", "ROBUST_REL", "NEGLIGIBLE_REL", "TABLE_COLUMNS", "NUMERIC_IDS",
-           "is_noisy", "method_of", "variant_label", "resolve_variants", "sensitivity_table",
-           "max_abs_change", "plot_heatmap", "what_we_see_markdown", "taylor_update_angle_rad",
-           "taylor_drift_deg", "taylor_change_deg"]
+__all__ = ["CHOICES", "INTEGRATOR_CHOICES", "MODEL_CHOICES", "METHODS", "VERDICTS",
+           "CLOSED_FORM", "SIMULATED", "PAIRED", "INDEPENDENT", "SPREAD", "DEFAULT",
+           "UNCHANGED", "NO_EFFECT", "EFFECT", "NOISE_SPREAD",
+           "DEFAULT_VARIANTS", "N_SEEDS", "N_PAIRED", "NO_EFFECT_SIGMAS", "ROBUST_REL",
+           "NEGLIGIBLE_REL", "NUMERIC_IDS", "is_noisy", "method_of", "base_values",
+           "resolve_variants", "verdict", "paired_shift", "independent_shift",
+           "spread_std_error", "ensemble_roll_deg", "case_ensemble_deg", "SensitivityRow",
+           "SensitivityResult", "sensitivity_table", "ChangeMatrix", "max_abs_change",
+           "taylor_update_angle_rad", "taylor_drift_deg", "taylor_change_deg"]
 
-INTEGRATOR_CHOICES = ("fs_hz", "minor_steps", "taylor_order", "coning")
-MODEL_CHOICES = ("noise", "span", "disturbed_axes", "bandlimit", "seed")
+INTEGRATOR_CHOICES = ("fs_hz", "minor_steps", "taylor_order", "coning")   # SimOptions fields
+MODEL_CHOICES = ("noise", "span", "disturbed_axes", "bandlimit")          # Conventions fields
 CHOICES = ("fs_hz", "minor_steps", "taylor_order", "noise", "span", "disturbed_axes",
            "bandlimit", "coning", "seed")
-CHOICE_LABELS = {
-    "fs_hz": "sample rate", "minor_steps": "minor steps", "taylor_order": "Taylor order",
-    "noise": "noise convention", "span": "span", "disturbed_axes": "disturbed axes",
-    "bandlimit": "band limit", "coning": "coning term", "seed": "noise seed",
-}
 
-_RUN_DEFAULTS = {k: p.default for k, p in inspect.signature(run_options).parameters.items()}
-DEFAULTS: dict[str, Any] = {"fs_hz": DEFAULT_FS_HZ,
-                            **{c: _RUN_DEFAULTS[c] for c in CHOICES if c != "fs_hz"}}
-DEFAULTS["disturbed_axes"] = tuple(DEFAULTS["disturbed_axes"])
+CLOSED_FORM, SIMULATED = "closed form", "simulated"
+PAIRED, INDEPENDENT, SPREAD = "paired ensemble", "independent ensembles", "seed spread"
+METHODS = (CLOSED_FORM, SIMULATED, PAIRED, INDEPENDENT, SPREAD)
+DEFAULT, UNCHANGED, NO_EFFECT, EFFECT, NOISE_SPREAD = ("default", "unchanged", "no effect",
+                                                      "effect", "noise spread")
+VERDICTS = (DEFAULT, UNCHANGED, NO_EFFECT, EFFECT, NOISE_SPREAD)
 
 DEFAULT_VARIANTS: dict[str, tuple] = {
     "fs_hz": (100.0, 200.0, 500.0, 1000.0, 2000.0),
@@ -99,55 +139,57 @@ DEFAULT_VARIANTS: dict[str, tuple] = {
     "disturbed_axes": ((0, 1, 2), (0,)),
     "bandlimit": (False, True),
     "coning": (True, False),
-    "seed": tuple(range(10)),
 }
 
-ROBUST_REL = 0.01
-NEGLIGIBLE_REL = 1e-9
-TABLE_COLUMNS = ("quantity", "id", "choice", "variant", "method", "value", "default_value",
-                 "rel_change", "unit")
+N_SEEDS = 30            # realisations of each independent ensemble (and of the seed spread)
+N_PAIRED = 10           # realisations of each paired (common-random-numbers) ensemble
+NO_EFFECT_SIGMAS = 3.0  # a shift below this many Monte Carlo standard errors is "no effect"
+ROBUST_REL = 0.01       # a value is robust if no choice moves it by as much (relative)
+NEGLIGIBLE_REL = 1e-9   # below it a relative change is rounding or truncation: "no effect"
 
-NUMERIC_IDS: tuple[str, ...] = tuple(CASES)
-SIMULATED, CLOSED_FORM = "simulated", "closed form"
-
-
-def is_noisy(id_: str) -> bool:
-    """True if the id's experiment has the noise term on (the "total" ids of Figs. 11-13)."""
-    return bool(comparison.CASES[_check_id(id_)].sources.noise)
+NUMERIC_IDS: tuple[str, ...] = tuple(paper.published())
 
 
-def method_of(id_: str, choice: str) -> str:
-    """How a variant of ``choice`` is computed for ``id_``: "simulated" or "closed form"."""
-    _check_choice(choice)
-    if choice in INTEGRATOR_CHOICES or is_noisy(id_):
-        return SIMULATED
-    return CLOSED_FORM
-
-
-def variant_label(choice: str, variant: Any) -> str:
-    """A short printable form of a variant: "1000 Hz", "exact", "(0,)", "sqrt_fs", ..."""
-    _check_choice(choice)
-    if choice == "fs_hz":
-        return f"{float(variant):g} Hz"
-    if choice == "taylor_order":
-        return "exact" if variant is None else f"order {int(variant)}"
-    if choice == "disturbed_axes":
-        return "(" + ",".join(str(int(a)) for a in variant) + ("," if len(variant) == 1 else "") \
-            + ")"
-    if choice in ("bandlimit", "coning"):
-        return "on" if variant else "off"
-    return str(variant)
-
+# --------------------------------------------------------------------------- what is computed how
 
 def _check_choice(choice: str) -> None:
     if choice not in CHOICES:
         raise ValueError(f"choice: unknown choice {choice!r}; allowed: {', '.join(CHOICES)}")
 
 
-def _check_id(id_: str) -> str:
-    if id_ not in comparison.CASES:
-        raise ValueError(f"ids: unknown numeric id {id_!r}; allowed: {', '.join(CASES)}")
-    return id_
+def _case(id_: str) -> paper.Published:
+    cases = paper.published()
+    if id_ not in cases:
+        raise ValueError(f"ids: unknown numeric id {id_!r}; allowed: {', '.join(cases)}")
+    return cases[id_]
+
+
+def is_noisy(id_: str) -> bool:
+    """True if the id's experiment has the noise term on (the totals of Figs. 11-13)."""
+    return bool(_case(id_).sources.noise)
+
+
+def method_of(id_: str, choice: str) -> str:
+    """How the variants of ``choice`` are computed for ``id_`` (one of METHODS; see above)."""
+    _check_choice(choice)
+    if not is_noisy(id_):
+        return SIMULATED if choice in INTEGRATOR_CHOICES else CLOSED_FORM
+    if choice == "seed":
+        return SPREAD
+    if choice == "span":
+        return CLOSED_FORM
+    if choice == "fs_hz":
+        return INDEPENDENT
+    return PAIRED
+
+
+def base_values(options: SimOptions = SimOptions()) -> dict[str, Any]:
+    """The value of every choice in a configuration: SimOptions and Conventions fields."""
+    out = {}
+    for c in CHOICES:
+        out[c] = getattr(options, c) if c in INTEGRATOR_CHOICES or c == "seed" \
+            else getattr(options.conventions, c)
+    return out
 
 
 def _normalise(choice: str, v: Any) -> Any:
@@ -158,57 +200,76 @@ def _normalise(choice: str, v: Any) -> Any:
         except (TypeError, ValueError):
             raise ValueError(f"fs_hz_variants: each must be a number in Hz, got {v!r}") from None
     if choice == "disturbed_axes":
-        return tuple(sorted(int(a) for a in v))
-    if choice in ("bandlimit", "coning"):
-        if not isinstance(v, (bool, np.bool_)):
-            raise ValueError(f"{choice}_variants: each must be True or False, got {v!r}")
+        try:
+            return tuple(sorted(int(a) for a in v))
+        except (TypeError, ValueError):
+            raise ValueError(f"disturbed_axes_variants: each must be a list of axes among 0, 1, "
+                             f"2, got {v!r}") from None
+    if isinstance(v, np.bool_):
         return bool(v)
-    if choice in ("minor_steps", "seed") and isinstance(v, (int, np.integer)) \
-            and not isinstance(v, bool):
-        return int(v)
-    if choice == "taylor_order" and v is not None and isinstance(v, (int, np.integer)) \
-            and not isinstance(v, bool):
+    if isinstance(v, np.integer):
         return int(v)
     return v
 
 
+def _variant_options(options: SimOptions, choice: str, v: Any) -> SimOptions:
+    """The base options with one choice changed (validated by SimOptions)."""
+    return options if v == base_values(options)[choice] else options.replace(**{choice: v})
+
+
+def _check_length(duration_s: float, opts: SimOptions) -> None:
+    try:
+        n = n_samples(duration_s, opts.fs_hz)
+    except ValueError as e:
+        raise ValueError(f"fs_hz_variants: {e}") from None
+    if n % opts.minor_steps:
+        raise ValueError(f"fs_hz_variants / minor_steps_variants: {duration_s:g} s at "
+                         f"{opts.fs_hz:g} Hz is {n} samples, not a multiple of "
+                         f"{opts.minor_steps} minor steps")
+
+
 def resolve_variants(variants: Mapping[str, Sequence] | None = None,
-                     seed: int | None = None, duration_s: float = PAPER_DURATION_S
-                     ) -> tuple[dict[str, Any], dict[str, tuple]]:
-    """The default configuration and the validated variant list of every choice.
+                     options: SimOptions = SimOptions(),
+                     durations_s: Iterable[float] | None = None) -> dict[str, tuple]:
+    """The validated variant list of every choice, the base value first.
 
     Parameters
     ----------
     variants : mapping choice -> sequence, optional
-        Variants to try; a missing choice (or None) takes DEFAULT_VARIANTS. A choice's
-        default is added in front when the list lacks it (it is the reference).
-    seed : int, optional
-        The default configuration's noise seed (default DEFAULTS["seed"], i.e. 0).
-    duration_s : float
-        Run length, s: every sample rate tried must give a whole number of updates at the
-        default minor steps, and every minor-step count at the default sample rate.
+        Variants to try; a missing choice (or None) takes DEFAULT_VARIANTS. The base value is
+        put in front (it is the reference). "seed" takes no variants: its row is the spread of
+        the n_seeds realisations (sensitivity_table's ``n_seeds``).
+    options : SimOptions
+        The base configuration.
+    durations_s : iterable of float, optional
+        Run lengths, s (default: the read times of every published number): every sample rate
+        tried must give a whole number of updates at the base minor steps, and every minor-step
+        count at the base sample rate.
 
     Returns
     -------
-    base : dict
-        The default value of every choice.
-    lists : dict choice -> tuple
-        Variants, default first, duplicates removed, each checked by experiment.run_options.
+    dict choice -> tuple
+        For every choice but "seed": its variants, base first, duplicates removed; "seed": ().
 
     Raises
     ------
     ValueError
-        Unknown choice, invalid variant, or a sample rate whose run length is not a multiple of
-        the minor steps (naming the parameter).
+        Unknown choice, invalid variant, variants for the seed, or a sample rate whose run
+        length is not a whole number of updates (naming the parameter).
     """
+    if not isinstance(options, SimOptions):
+        raise ValueError(f"options: must be a SimOptions, got {type(options).__name__}")
     variants = dict(variants or {})
     for c in variants:
         _check_choice(c)
-    base = dict(DEFAULTS)
-    if seed is not None:
-        base["seed"] = _normalise("seed", seed)
-    lists = {}
+    if variants.get("seed") is not None:
+        raise ValueError("seed_variants: the seed is not varied one value at a time; set "
+                         "n_seeds (realisations) and options.seed (the root seed) instead")
+    base = base_values(options)
+    lists: dict[str, tuple] = {"seed": ()}
     for c in CHOICES:
+        if c == "seed":
+            continue
         given = variants.get(c)
         vals = DEFAULT_VARIANTS[c] if given is None else given
         if isinstance(vals, (str, bytes)) or not isinstance(vals, Iterable):
@@ -217,87 +278,371 @@ def resolve_variants(variants: Mapping[str, Sequence] | None = None,
         for v in vals:
             v = _normalise(c, v)
             if v not in out:
+                _variant_options(options, c, v)        # validates it (ValueError names it)
                 out.append(v)
-        for v in out:
-            _options({**base, c: v})          # validates the variant (ValueError names it)
         lists[c] = tuple(out)
-    for fs in lists["fs_hz"]:
-        _check_length(duration_s, fs, base["minor_steps"])
-    for ms in lists["minor_steps"]:
-        _check_length(duration_s, base["fs_hz"], ms)
-    return base, lists
+    if durations_s is None:
+        durations_s = [c.t_s for c in paper.published().values()]
+    for t in set(durations_s):
+        for fs in lists["fs_hz"]:
+            _check_length(t, _variant_options(options, "fs_hz", fs))
+        for ms in lists["minor_steps"]:
+            _check_length(t, _variant_options(options, "minor_steps", ms))
+    return lists
 
 
-def _options(config: Mapping[str, Any]) -> dict:
-    """run_options keyword arguments of a configuration (validated)."""
-    opts = {k: config[k] for k in CHOICES if k != "fs_hz"}
-    opts["disturbed_axes"] = tuple(opts["disturbed_axes"])
-    run_options(**opts)
-    return opts
+# --------------------------------------------------------------------------- the rule
+
+def verdict(shift: float, std_error: float, default_value: float = 0.0,
+            n_sigma: float = NO_EFFECT_SIGMAS, negligible_rel: float = NEGLIGIBLE_REL) -> str:
+    """"unchanged", "no effect" or "effect" for a shift with its Monte Carlo standard error.
+
+    Parameters
+    ----------
+    shift : float
+        value(variant) - value(default).
+    std_error : float
+        Its Monte Carlo standard error (0 for an exact method), >= 0.
+    default_value : float
+        The default value: a shift below negligible_rel x |default_value| is rounding.
+    n_sigma : float
+        A shift with |shift| < n_sigma x std_error is within the noise: "no effect".
+    negligible_rel : float
+        Relative size below which a change is floating-point rounding, >= 0.
+
+    Returns
+    -------
+    str
+        "unchanged" if shift == 0; "no effect" if |shift| < n_sigma std_error or
+        |shift| < negligible_rel |default_value|; "effect" otherwise.
+    """
+    if not np.isfinite(shift):
+        raise ValueError(f"shift: must be finite, got {shift!r}")
+    if not (np.isfinite(std_error) and std_error >= 0):
+        raise ValueError(f"std_error: must be finite and >= 0, got {std_error!r}")
+    check_positive("n_sigma", n_sigma)
+    if not (np.isfinite(negligible_rel) and negligible_rel >= 0):
+        raise ValueError(f"negligible_rel: must be finite and >= 0, got {negligible_rel!r}")
+    if shift == 0:
+        return UNCHANGED
+    a = abs(shift)
+    if a < n_sigma * std_error or a < negligible_rel * abs(default_value):
+        return NO_EFFECT
+    return EFFECT
 
 
-def _check_length(duration_s: float, fs_hz: float, minor_steps: int) -> None:
-    try:
-        n = n_samples(duration_s, fs_hz)
-    except ValueError as e:
-        raise ValueError(f"fs_hz_variants: {e}") from None
-    if n % minor_steps:
-        raise ValueError(f"fs_hz_variants / minor_steps_variants: {duration_s:g} s at "
-                         f"{fs_hz:g} Hz is {n} samples, not a multiple of {minor_steps} minor "
-                         "steps")
+def paired_shift(variant: np.ndarray, default: np.ndarray) -> tuple[float, float]:
+    """Mean paired difference and its standard error (common random numbers).
+
+    Parameters
+    ----------
+    variant, default : array_like, shape (n,)
+        x_j under the variant and under the default with the same draws, n >= 2.
+
+    Returns
+    -------
+    (mean(d), std(d, ddof=1) / sqrt(n)) with d = variant - default.
+    """
+    v = np.asarray(variant, dtype=float)
+    d0 = np.asarray(default, dtype=float)
+    if v.ndim != 1 or v.shape != d0.shape or v.size < 2:
+        raise ValueError(f"variant, default: must be 1-D of the same length >= 2, got shapes "
+                         f"{v.shape} and {d0.shape}")
+    d = v - d0
+    return float(d.mean()), float(d.std(ddof=1) / np.sqrt(d.size))
 
 
-def _key(config: Mapping[str, Any]) -> tuple:
-    return tuple((k, config[k]) for k in CHOICES)
+def independent_shift(variant: np.ndarray, default: np.ndarray) -> tuple[float, float]:
+    """Difference of two independent means and its standard error.
+
+    Parameters
+    ----------
+    variant : array_like, shape (n_v,)
+    default : array_like, shape (n_d,)
+        n_v, n_d >= 2.
+
+    Returns
+    -------
+    (mean(variant) - mean(default), sqrt(var_v / n_v + var_d / n_d)), sample variances with
+    ddof = 1.
+    """
+    v = np.asarray(variant, dtype=float)
+    d0 = np.asarray(default, dtype=float)
+    if v.ndim != 1 or d0.ndim != 1 or v.size < 2 or d0.size < 2:
+        raise ValueError(f"variant, default: must be 1-D with >= 2 values each, got shapes "
+                         f"{v.shape} and {d0.shape}")
+    se = np.sqrt(v.var(ddof=1) / v.size + d0.var(ddof=1) / d0.size)
+    return float(v.mean() - d0.mean()), float(se)
+
+
+def spread_std_error(sigma: float, n: int) -> float:
+    """Standard error of a sample standard deviation of n normal values of std sigma.
+
+    sigma / sqrt(2 (n - 1)) (large-n approximation).
+    """
+    check_count("n", n, minimum=2)
+    return float(sigma / np.sqrt(2.0 * (n - 1)))
+
+
+# --------------------------------------------------------------------------- ensembles
+
+def ensemble_roll_deg(gyro: "str | GyroSpec | Mapping", rate_dps: "float | Sequence[float]",
+                      accel_ms2: float, sources: ErrorSources,
+                      options: SimOptions, n_runs: int, duration_s: float,
+                      rng: "int | np.random.SeedSequence | None" = None) -> np.ndarray:
+    """Final roll errors of n_runs noise realisations of a constant-rate run, deg.
+
+    One simulate call with the profile broadcast to shape (n_runs, n_samples, 3) and one
+    Generator (``rng``, default options.seed): realisation j is the j-th block of
+    n_samples x 3 standard-normal draws, so the first k realisations of any ensemble with the
+    same seed and sample count are the same (the pairing of the paired ensembles), and
+    realisation 0 is the single run of that seed.
+
+    Parameters
+    ----------
+    gyro : str, GyroSpec or mapping
+        As in experiment.simulate.
+    rate_dps : float or sequence of 3 floats
+        Constant true rate, deg/s (a scalar is on the roll axis).
+    accel_ms2 : float
+    sources : ErrorSources
+    options : SimOptions
+    n_runs : int
+        Realisations (>= 1).
+    duration_s : float
+        Run length, s; the value is read at its end.
+    rng : int or SeedSequence, optional
+        The noise stream (default options.seed).
+
+    Returns
+    -------
+    ndarray, shape (n_runs,)
+    """
+    check_count("n_runs", n_runs)
+    profile = constant_profile(rate_dps, duration_s, options.fs_hz)
+    batch = np.broadcast_to(profile, (n_runs,) + profile.shape)
+    run = simulate(gyro, batch, accel_ms2, sources, options,
+                   rng=options.seed if rng is None else rng)
+    return np.asarray(run.final_roll_error_deg, dtype=float).reshape(n_runs)
+
+
+def case_ensemble_deg(id_: str, options: SimOptions, n_runs: int,
+                      duration_s: float | None = None,
+                      rng: "int | np.random.SeedSequence | None" = None) -> np.ndarray:
+    """ensemble_roll_deg for a published number's experiment (read time t_s by default)."""
+    c = _case(id_)
+    t = c.t_s if duration_s is None else duration_s
+    return ensemble_roll_deg(c.gyro, c.rate_dps, c.accel_ms2, c.sources, options, n_runs, t, rng)
+
+
+def _independent_stream(options: SimOptions) -> np.random.SeedSequence:
+    """The noise stream of an independent ensemble at another sample rate.
+
+    Keyed by the root seed and the sample rate in mHz, so a variant's draws do not depend on
+    which other variants are tried, and differ from the default's stream (key-less).
+    """
+    return np.random.SeedSequence(options.seed, spawn_key=(int(round(options.fs_hz * 1e3)),))
+
+
+# --------------------------------------------------------------------------- the table
+
+@dataclass(frozen=True)
+class SensitivityRow:
+    """One id's value under one variant of one choice.
+
+    Attributes
+    ----------
+    id : str
+        A numeric id of data/published.csv.
+    choice : str
+        One of CHOICES.
+    variant : object
+        The variant (a float in Hz, an int, None for the exact update, a convention name, a
+        tuple of axes, a bool); for the seed row, the number of realisations.
+    is_default : bool
+        The reference row of the choice.
+    method : str
+        One of METHODS (module docstring).
+    value : float
+        The roll error at the read time under the variant, deg: exact (closed form,
+        simulated), default_value + shift (paired ensemble), the variant's mean (independent
+        ensembles). Seed row: the standard deviation over the realisations.
+    default_value : float
+        The same under the base configuration, by the same method. Seed row: the closed-form
+        noise sigma.
+    shift : float
+        value - default_value as estimated (the mean paired difference for a paired ensemble).
+    mc_std_error : float
+        Monte Carlo standard error of the shift, deg (0 for an exact method). Seed row: the
+        standard error of the standard deviation (spread_std_error).
+    noise_sigma : float
+        Closed-form standard deviation of the noise part of the number under the variant, deg
+        (0 for a noise-free id; band limiting not accounted for).
+    n_runs : int
+        Realisations behind the shift (0: exact).
+    verdict : str
+        One of VERDICTS (module docstring).
+    unit : str
+        "deg", of value, default_value, shift, mc_std_error and noise_sigma.
+    """
+
+    id: str
+    choice: str
+    variant: Any
+    is_default: bool
+    method: str
+    value: float
+    default_value: float
+    shift: float
+    mc_std_error: float
+    noise_sigma: float
+    n_runs: int
+    verdict: str
+    unit: str = "deg"
+
+    @property
+    def rel_change(self) -> float:
+        """shift / default_value (= value / default - 1): -0.5 is half the default, same sign."""
+        if self.shift == 0:
+            return 0.0
+        if self.default_value != 0:
+            return self.shift / self.default_value
+        return float(np.copysign(np.inf, self.shift))
+
+    @property
+    def z(self) -> float:
+        """shift / mc_std_error (inf for a non-zero exact shift, 0 for no shift)."""
+        if self.mc_std_error > 0:
+            return self.shift / self.mc_std_error
+        return 0.0 if self.shift == 0 else float(np.copysign(np.inf, self.shift))
+
+
+@dataclass(frozen=True)
+class SensitivityResult:
+    """The whole one-at-a-time table and the conditions it was computed under.
+
+    Attributes
+    ----------
+    rows : tuple of SensitivityRow
+        Ids in the order given, choices in CHOICES order, each choice's default first.
+    ids : tuple of str
+    variants : dict choice -> tuple
+        resolve_variants' lists (base first; "seed": ()).
+    options : SimOptions
+        The base configuration.
+    durations_s : dict id -> float
+        Read time of each id, s.
+    n_seeds, n_paired : int
+        Realisations of the independent ensembles (and of the default of each id with noise)
+        and of the paired ensembles.
+    n_sigma, negligible_rel : float
+        The verdict rule's constants.
+    reference_deg : dict id -> float
+        The id's default value: the closed form (noise-free ids), the mean of the n_seeds
+        default realisations (ids with noise).
+    deterministic_deg : dict id -> float
+        The closed-form noise-free part of each id under the base configuration.
+    noise_sigma_deg : dict id -> float
+        Closed-form noise sigma of each id (0 for noise-free ids).
+    spread_deg : dict id -> float
+        Standard deviation over the n_seeds default realisations (0 for noise-free ids).
+    """
+
+    rows: tuple
+    ids: tuple
+    variants: dict
+    options: SimOptions
+    durations_s: dict
+    n_seeds: int
+    n_paired: int
+    n_sigma: float
+    negligible_rel: float
+    reference_deg: dict
+    deterministic_deg: dict
+    noise_sigma_deg: dict
+    spread_deg: dict
+
+    @property
+    def choices(self) -> tuple:
+        """The choices present, CHOICES order."""
+        present = {r.choice for r in self.rows}
+        return tuple(c for c in CHOICES if c in present)
+
+    @property
+    def noisy_ids(self) -> tuple:
+        return tuple(i for i in self.ids if is_noisy(i))
+
+    def rows_for(self, id_: str | None = None, choice: str | None = None) -> list:
+        """The rows of one id and/or one choice, table order."""
+        return [r for r in self.rows if (id_ is None or r.id == id_)
+                and (choice is None or r.choice == choice)]
+
+    def row(self, id_: str, choice: str, variant: Any) -> SensitivityRow:
+        """The row of one variant (ValueError if absent)."""
+        for r in self.rows_for(id_, choice):
+            if r.variant == variant:
+                return r
+        raise ValueError(f"variant: no row for {id_!r}, {choice!r} = {variant!r}")
 
 
 class _Evaluator:
-    """Computes and caches values of ids under configurations, by either method."""
+    """Computes and caches the values of ids under configurations, by every method."""
 
-    def __init__(self, ids: Sequence[str], duration_s: float):
+    def __init__(self, ids: Sequence[str], durations: Mapping[str, float], n_seeds: int,
+                 n_paired: int):
         self.ids = list(ids)
-        self.duration_s = float(duration_s)
-        self.cache: dict[tuple, float] = {}
-        # noise-free ids batched by (gyro, sources): one simulate call per group
-        self.groups: dict[tuple, list[str]] = {}
+        self.t = dict(durations)
+        self.n_seeds, self.n_paired = n_seeds, n_paired
+        self.cache: dict[tuple, Any] = {}
+        self.groups: dict[tuple, list[str]] = {}     # noise-free ids batched per simulate call
         for i in self.ids:
             if not is_noisy(i):
-                c = CASES[i]
-                self.groups.setdefault((c.gyro, c.sources), []).append(i)
+                c = _case(i)
+                self.groups.setdefault((c.gyro, c.sources, self.t[i]), []).append(i)
 
-    def value(self, id_: str, config: Mapping[str, Any], method: str) -> float:
-        key = (id_, method, _key(config))
+    def closed_form(self, id_: str, opts: SimOptions) -> float:
+        key = ("cf", id_, opts.conventions)
         if key not in self.cache:
-            if method == CLOSED_FORM:
-                conv = run_options(**_options(config))["conventions"]
-                self.cache[key] = case_closed_form_deg(id_, conv, self.duration_s)
-            elif is_noisy(id_):
-                _check_length(self.duration_s, config["fs_hz"], config["minor_steps"])
-                self.cache[key] = case_simulated_deg(id_, self.duration_s, config["fs_hz"],
-                                                     **_options(config))
-            else:
-                self._simulate_group(id_, config)
+            self.cache[key] = paper.case_closed_form_deg(id_, opts.conventions, self.t[id_])
         return self.cache[key]
 
-    def _simulate_group(self, id_: str, config: Mapping[str, Any]) -> None:
-        c = CASES[id_]
-        members = self.groups[(c.gyro, c.sources)]
-        fs = config["fs_hz"]
-        _check_length(self.duration_s, fs, config["minor_steps"])
-        profile = np.stack([constant_profile(CASES[m].rate_dps, self.duration_s, fs)
-                            for m in members])
-        accel = np.array([CASES[m].accel_ms2 for m in members])[:, None]
-        run = simulate(c.gyro, profile, accel, fs, sources=c.sources,
-                       **run_options(**_options(config)))
-        for m, v in zip(members, np.atleast_1d(run.final_roll_error_deg)):
-            self.cache[(m, SIMULATED, _key(config))] = float(v)
+    def sigma(self, id_: str, opts: SimOptions) -> float:
+        key = ("sigma", id_, opts.conventions, opts.fs_hz)
+        if key not in self.cache:
+            self.cache[key] = paper.case_noise_sigma_deg(id_, opts.conventions, self.t[id_],
+                                                         fs_hz=opts.fs_hz)
+        return self.cache[key]
+
+    def simulated(self, id_: str, opts: SimOptions) -> float:
+        key = ("sim", id_, opts)
+        if key not in self.cache:
+            c = _case(id_)
+            members = self.groups[(c.gyro, c.sources, self.t[id_])]
+            t = self.t[id_]
+            profile = np.stack([constant_profile(_case(m).rate_dps, t, opts.fs_hz)
+                                for m in members])
+            accel = np.array([_case(m).accel_ms2 for m in members])[:, None]
+            run = simulate(c.gyro, profile, accel, c.sources, opts)
+            for m, v in zip(members, np.atleast_1d(run.final_roll_error_deg)):
+                self.cache[("sim", m, opts)] = float(v)
+        return self.cache[key]
+
+    def ensemble(self, id_: str, opts: SimOptions, n: int, independent: bool) -> np.ndarray:
+        key = ("ens", id_, opts, n, independent)
+        if key not in self.cache:
+            rng = _independent_stream(opts) if independent else opts.seed
+            self.cache[key] = case_ensemble_deg(id_, opts, n, self.t[id_], rng)
+        return self.cache[key]
 
 
 def sensitivity_table(variants: Mapping[str, Sequence] | None = None,
                       ids: Sequence[str] | None = None,
-                      duration_s: float = PAPER_DURATION_S,
-                      seed: int | None = None) -> list[dict]:
-    """Every numeric id's reproduced value under each variant of each choice, one at a time.
+                      options: SimOptions = SimOptions(),
+                      duration_s: float | None = None,
+                      n_seeds: int = N_SEEDS, n_paired: int = N_PAIRED,
+                      n_sigma: float = NO_EFFECT_SIGMAS,
+                      negligible_rel: float = NEGLIGIBLE_REL) -> SensitivityResult:
+    """Every numeric id's value under each variant of each choice, one at a time.
 
     Parameters
     ----------
@@ -305,312 +650,170 @@ def sensitivity_table(variants: Mapping[str, Sequence] | None = None,
         See resolve_variants; default DEFAULT_VARIANTS.
     ids : sequence of str, optional
         Numeric ids of data/published.csv; default all (NUMERIC_IDS).
-    duration_s : float
-        Run length, s (the paper reads every error at 10 s).
-    seed : int, optional
-        Noise seed of the default configuration (default 0, comparison.case_simulated_deg's).
+    options : SimOptions
+        The base configuration every choice is varied from (its seed is the root seed of the
+        ensembles).
+    duration_s : float, optional
+        Run length, s; default each id's read time (10 s for every published number).
+    n_seeds : int
+        Realisations of the default of each id with noise and of each independent ensemble
+        (>= 2).
+    n_paired : int
+        Realisations of each paired ensemble (2 <= n_paired <= n_seeds): the first n_paired
+        default realisations are its pairs.
+    n_sigma : float
+        The verdict rule's threshold in Monte Carlo standard errors (> 0).
+    negligible_rel : float
+        The verdict rule's rounding threshold, relative (>= 0).
 
     Returns
     -------
-    list of dict, one per (id, choice, variant): ids in the order given (default: published
-    order), choices in CHOICES order, each choice's default first. Keys: quantity ("<id>.<choice>=<variant>"), id, choice,
-    variant (label), variant_value (the raw variant), is_default, method ("simulated" or
-    "closed form", see the module docstring), value (roll error at duration_s, deg),
-    default_value (the default configuration by the same method, deg), rel_change
-    (value / default_value - 1: -0.5 is half the default, same sign; +1 twice it; its absolute
-    value is |value - default| / |default|), unit ("deg", of value and default_value).
+    SensitivityResult
+        One row per (id, choice, variant) and one seed row per id.
     """
-    base, lists = resolve_variants(variants, seed, duration_s)
     ids = list(NUMERIC_IDS if ids is None else ids)
-    for i in ids:
-        _check_id(i)
     if not ids:
         raise ValueError("ids: must name at least one numeric id")
-    ev = _Evaluator(ids, duration_s)
-    rows = []
+    cases = {i: _case(i) for i in ids}
+    durations = {i: (cases[i].t_s if duration_s is None
+                     else check_positive("duration_s", duration_s)) for i in ids}
+    lists = resolve_variants(variants, options, durations.values())
+    n_seeds = check_count("n_seeds", n_seeds, minimum=2)
+    n_paired = check_count("n_paired", n_paired, minimum=2)
+    if n_paired > n_seeds:
+        raise ValueError(f"n_paired: must be <= n_seeds ({n_seeds}), got {n_paired}")
+    check_positive("n_sigma", n_sigma)
+    if not (np.isfinite(negligible_rel) and negligible_rel >= 0):
+        raise ValueError(f"negligible_rel: must be finite and >= 0, got {negligible_rel!r}")
+
+    ev = _Evaluator(ids, durations, n_seeds, n_paired)
+    base = base_values(options)
+    rows: list[SensitivityRow] = []
+    reference, deterministic, sigma0, spread = {}, {}, {}, {}
     for i in ids:
+        noisy = is_noisy(i)
+        deterministic[i] = ev.closed_form(i, options)
+        sigma0[i] = ev.sigma(i, options)
+        if noisy:
+            d_runs = ev.ensemble(i, options, n_seeds, independent=False)
+            reference[i] = float(d_runs.mean())
+            spread[i] = float(d_runs.std(ddof=1))
+        else:
+            reference[i] = deterministic[i]
+            spread[i] = 0.0
         for c in CHOICES:
             method = method_of(i, c)
-            ref = ev.value(i, base, method)
-            for v in lists[c]:
-                val = ref if v == base[c] else ev.value(i, {**base, c: v}, method)
-                rel = val / ref - 1.0 if ref != 0 else (0.0 if val == ref else np.inf)
-                rows.append(dict(quantity=f"{i}.{c}={variant_label(c, v)}", id=i, choice=c,
-                                 variant=variant_label(c, v), variant_value=v,
-                                 is_default=(v == base[c]), method=method, value=float(val),
-                                 default_value=float(ref), rel_change=float(rel), unit="deg"))
-    return rows
-
-
-def max_abs_change(rows: Iterable[Mapping]) -> dict:
-    """Largest |relative change| per id and choice.
-
-    Returns
-    -------
-    dict with keys
-        ids : list of str (row order of the table), choices : list of str (CHOICES order, those
-        present), matrix : ndarray (n_ids, n_choices), variant : ndarray of str (the variant
-        giving the maximum, "" when every change is 0), signed : ndarray (that change, signed),
-        method : ndarray of str.
-    """
-    rows = list(rows)
-    ids = list(dict.fromkeys(r["id"] for r in rows))
-    present = {r["choice"] for r in rows}
-    choices = [c for c in CHOICES if c in present]
-    m = np.zeros((len(ids), len(choices)))
-    signed = np.zeros_like(m)
-    var = np.full(m.shape, "", dtype=object)
-    meth = np.full(m.shape, "", dtype=object)
-    ii = {k: n for n, k in enumerate(ids)}
-    jj = {k: n for n, k in enumerate(choices)}
-    for r in rows:
-        a, b = ii[r["id"]], jj[r["choice"]]
-        meth[a, b] = r["method"]
-        x = abs(r["rel_change"])
-        if x > m[a, b]:
-            m[a, b], signed[a, b], var[a, b] = x, r["rel_change"], r["variant"]
-    return dict(ids=ids, choices=choices, matrix=m, variant=var, signed=signed, method=meth)
-
-
-def _cell_text(x: float) -> str:
-    if x == 0:
-        return "0"
-    if x >= 0.1:
-        return f"{100 * x:.0f}%"
-    if x >= ROBUST_REL:
-        return f"{100 * x:.1f}%"
-    return f"{x:.0e}".replace("e-0", "e-")
-
-
-def _variants_text(choice: str, labels: Sequence[str], values: Sequence) -> str:
-    """The variants of a choice in a few characters, for an axis label."""
-    if choice == "fs_hz":
-        v = sorted(float(x) for x in values)
-        return f"{v[0]:g}-{v[-1]:g} Hz ({len(v)})"
-    if choice == "seed":
-        v = sorted(int(x) for x in values)
-        return f"{v[0]}-{v[-1]} ({len(v)})" if v == list(range(v[0], v[-1] + 1)) \
-            else f"{len(v)} seeds"
-    pairs = list(zip(values, labels))
-    if choice in ("minor_steps", "taylor_order"):     # ascending, "exact" (None) last
-        pairs.sort(key=lambda p: (p[0] is None, p[0] or 0))
-    text = "/".join(lab.replace("order ", "") for _, lab in pairs)
-    return text if len(text) <= 16 else f"{len(labels)} variants"
-
-
-def plot_heatmap(rows: Iterable[Mapping], title: str | None = None, floor: float = 1e-16,
-                 robust_rel: float = ROBUST_REL):
-    """Heat map ids x choices of the largest |relative change| (max_abs_change).
-
-    Parameters
-    ----------
-    rows : the table of sensitivity_table
-    title : str, optional
-    floor : float
-        Bottom of the log colour scale (changes below it are drawn at it); exact zeros are
-        drawn white and marked "0".
-    robust_rel : float
-        Cells at or above it are outlined and bold; marked on the colour bar.
-
-    Returns
-    -------
-    matplotlib Figure (colour-blind-safe cividis map). Cells computed in closed form carry a
-    "*" after their number.
-    """
-    import matplotlib.pyplot as plt
-    from matplotlib.colors import LogNorm
-    from matplotlib.patches import Rectangle
-
-    from . import plotting
-
-    rows = list(rows)
-    mc = max_abs_change(rows)
-    ids, choices, m = mc["ids"], mc["choices"], mc["matrix"]
-    finite = m[np.isfinite(m) & (m > 0)]
-    vmax = max(1.0, float(finite.max()) if finite.size else 1.0)
-    norm = LogNorm(vmin=floor, vmax=vmax)
-    cmap = plt.get_cmap("cividis").with_extremes(bad="white")
-    data = np.ma.masked_where(m == 0, np.clip(m, floor, vmax))
-    fig, ax = plt.subplots(figsize=(0.95 * len(choices) + 3.4, 0.34 * len(ids) + 2.3))
-    im = ax.imshow(data, cmap=cmap, norm=norm, aspect="auto", interpolation="nearest")
-    ax.grid(False)
-    for s in ax.spines.values():
-        s.set_visible(False)
-    ax.set_xticks(np.arange(len(choices) + 1) - 0.5, minor=True)
-    ax.set_yticks(np.arange(len(ids) + 1) - 0.5, minor=True)
-    ax.grid(which="minor", color="#bbbbbb", lw=0.5)
-    ax.tick_params(which="both", length=0)
-    hinge = plotting.OKABE_ITO["vermillion"]
-    for a in range(len(ids)):
-        for b in range(len(choices)):
-            x = m[a, b]
-            text = _cell_text(x) + ("*" if mc["method"][a, b] == CLOSED_FORM else "")
-            dark = x > 0 and norm(np.clip(x, floor, vmax)) < 0.6
-            big = x >= robust_rel
-            ax.text(b, a, text, ha="center", va="center", fontsize=7,
-                    color="white" if dark else "black", fontweight="bold" if big else "normal")
-            if big:
-                ax.add_patch(Rectangle((b - 0.46, a - 0.42), 0.92, 0.84, fill=False,
-                                       edgecolor=hinge, lw=1.6))
-    xl = []
-    for c in choices:
-        rs = [r for r in rows if r["choice"] == c and r["id"] == ids[0]]
-        short = _variants_text(c, [r["variant"] for r in rs], [r["variant_value"] for r in rs])
-        xl.append(f"{CHOICE_LABELS[c]}\n{short}")
-    ax.set_xticks(range(len(choices)))
-    ax.set_xticklabels(xl, fontsize=7.5)
-    ax.set_yticks(range(len(ids)))
-    ax.set_yticklabels(ids, fontsize=7.5)
-    ax.set_xlabel("unstated choice (its variants), varied alone from the default")
-    ax.set_ylabel("published id (roll error at 10 s)")
-    cb = fig.colorbar(im, ax=ax, pad=0.02, fraction=0.045)
-    cb.set_label(f"largest |relative change| from the default value\n(line: {robust_rel:.0%}, "
-                 "the robustness threshold)")
-    cb.ax.axhline(robust_rel, color=hinge, lw=2.5)
-    ax.set_title(title or "How far each reproduced number moves when one unstated choice "
-                 "changes\n|value(variant) - value(default)| / |value(default)|, largest over "
-                 "the choice's variants", loc="left")
-    fig.text(0.01, 0.008, f"outlined, bold: >= {robust_rel:.0%} (hinges on the choice).  "
-             "*: closed form (noise-free id, model choice); other cells simulated.  "
-             f"0, white: exactly unchanged.  Below {floor:g}: drawn at {floor:g}.", fontsize=7)
-    fig.tight_layout(rect=(0, 0.025, 1, 1))
-    return fig
-
-
-def _pct(x: float) -> str:
-    """A relative change in plain words: "+50 %", "-0.31 %", "3e-12"."""
-    a = abs(x)
-    if a == 0:
-        return "0"
-    if a >= 0.1:
-        return f"{100 * x:+.0f} %"
-    if a >= 1e-4:
-        return f"{100 * x:+.2g} %"
-    return f"{x:+.1e}"
-
-
-def what_we_see_markdown(rows: Iterable[Mapping], robust_rel: float = ROBUST_REL,
-                         duration_s: float = PAPER_DURATION_S) -> str:
-    """The notebook's "what we see": robust ids, ids hinging on a choice, per-choice summary.
-
-    Parameters
-    ----------
-    rows : the table of sensitivity_table
-    robust_rel : float
-        A value is robust if |relative change| < robust_rel under every variant of every choice.
-    duration_s : float
-        The table's run length (for the closed-form noise sigma the changes of the ids with
-        noise are also expressed in).
-
-    Returns
-    -------
-    str, Markdown. Changes of ids with noise are also given in units of their closed-form noise
-    sigma at the default configuration (comparison.case_noise_sigma_deg).
-    """
-    rows = list(rows)
-    mc = max_abs_change(rows)
-    ids, choices, m = mc["ids"], mc["choices"], mc["matrix"]
-    default = {}
-    for r in rows:   # the simulated default where there is one
-        if r["is_default"] and (r["method"] == SIMULATED or r["id"] not in default):
-            default[r["id"]] = r["default_value"]
-    sigma = {i: comparison.case_noise_sigma_deg(i, duration_s=duration_s) for i in ids
-             if is_noisy(i)}
-    label = CHOICE_LABELS
-
-    def in_sigma(i, rel):
-        if i not in sigma:
-            return ""
-        z = rel * default[i] / sigma[i]          # (value - default) / sigma
-        return f" (shift {z:+.1f} sigma)" if abs(z) >= 0.05 else f" (shift {z:+.0e} sigma)"
-
-    robust = [i for k, i in enumerate(ids) if np.all(m[k] < robust_rel)]
-    hinge = [i for i in ids if i not in robust]
-    n_sim = sum(r["method"] == SIMULATED and not r["is_default"] for r in rows)
-    n_cf = sum(r["method"] == CLOSED_FORM and not r["is_default"] for r in rows)
-    lines = [f"{len(rows)} values: {len(ids)} ids x {len(choices)} choices x their variants; "
-             f"of the non-default ones {n_sim} simulated and {n_cf} in closed form (rule in the "
-             "header). A relative change is value / default - 1 against the default computed "
-             "the same way (-50 % = half as large, same sign); for the ids with noise the shift "
-             "value - default is also given in units of the closed-form noise sigma.", ""]
-    lines.append(f"**Robust** (no choice moves it by {robust_rel:.0%} or more): "
-                 f"{len(robust)} of {len(ids)} ids.")
-    for i in robust:
-        k = ids.index(i)
-        j = int(np.argmax(m[k]))
-        if m[k, j] == 0:
-            worst = "no choice changes it at all"
-        else:
-            worst = (f"largest change {_pct(mc['signed'][k, j])} ({label[choices[j]]} = "
-                     f"{mc['variant'][k, j]})"
-                     + (", negligible" if m[k, j] < NEGLIGIBLE_REL else ""))
-        lines.append(f"- `{i}` ({default[i]:.4g} deg): {worst}")
-    lines += ["", f"**Hinges on a choice** (some variant moves it by {robust_rel:.0%} or more): "
-              f"{len(hinge)} of {len(ids)} ids."]
-    for i in hinge:
-        k = ids.index(i)
-        parts = [f"{label[c]} = {mc['variant'][k, j]}: {_pct(mc['signed'][k, j])}"
-                 f"{in_sigma(i, mc['signed'][k, j])}"
-                 for j, c in sorted(enumerate(choices), key=lambda t: -m[k, t[0]])
-                 if m[k, j] >= robust_rel]
-        lines.append(f"- `{i}` ({default[i]:.4g} deg): " + "; ".join(parts))
-    lines += ["", "**By choice** (largest change over the noise-free ids, and over the ids with "
-              "noise, the totals of Figs. 11-13):"]
-    noisy = np.array([i in sigma for i in ids])
-    for j, c in enumerate(choices):
-        desc = []
-        for mask, what in ((~noisy, "noise-free ids"), (noisy, "ids with noise")):
-            if not mask.any():
+            if c == "seed":
+                rows.append(_seed_row(i, method, spread[i], sigma0[i], n_seeds))
                 continue
-            k = int(np.argmax(np.where(mask, m[:, j], -1.0)))
-            x = m[k, j]
-            if x == 0:
-                desc.append(f"{what} exactly unchanged")
-            else:
-                tag = ", negligible" if x < NEGLIGIBLE_REL else ""
-                desc.append(f"{what} up to {_pct(mc['signed'][k, j])}"
-                            f"{in_sigma(ids[k], mc['signed'][k, j])}{tag} (`{ids[k]}` at "
-                            f"{mc['variant'][k, j]})")
-        meth = " / ".join(sorted({mc["method"][k, j] for k in range(len(ids))}))
-        lines.append(f"- {label[c]} ({meth}): " + "; ".join(desc))
-    scale_only = [i for i in ids if CASES[i].sources == ErrorSources.only("scale_factor")]
-    tay = [r for r in rows if r["choice"] == "taylor_order" and r["id"] in scale_only
-           and r["variant_value"] is not None and r["method"] == SIMULATED]
-    if tay:
-        pred = {(r["id"], r["variant"]): taylor_change_deg(r["id"], r["variant_value"], duration_s)
-                for r in tay}
-        r = max(tay, key=lambda r: abs(pred[(r["id"], r["variant"])] / r["default_value"]))
-        p = pred[(r["id"], r["variant"])]
-        diff = max(abs(t["value"] - t["default_value"] - pred[(t["id"], t["variant"])])
-                   for t in tay)
-        step = abs(CASES[r["id"]].rate_dps) * DEFAULTS["minor_steps"] / DEFAULTS["fs_hz"]
-        lines += ["", f"Taylor order on the scale-factor-only ids: the truncated update predicts "
-                  f"a change of at most {_pct(p / r['default_value'])} (`{r['id']}`, "
-                  f"{r['variant']}, {step:g} deg per update at the defaults; "
-                  f"`sensitivity.taylor_change_deg`), and the table shows "
-                  f"{_pct(r['rel_change'])} there. Where the error itself is small, the "
-                  f"rounding of the run dominates instead (observed minus predicted change up "
-                  f"to {diff:.1g} deg). At these step sizes the order does not matter."]
-    if sigma:
-        seeds = [r for r in rows if r["choice"] == "seed" and r["id"] in sigma]
-        spread = []
-        for i in sigma:
-            v = np.array([r["value"] for r in seeds if r["id"] == i])
-            if v.size > 2:
-                spread.append(float(np.std(v, ddof=1) / sigma[i]))
-        lines += ["", "The sample rate and the seed act on the ids with noise through the "
-                  "realisation (another sample rate is another number of draws; under the "
-                  "default convention the noise sigma does not depend on the sample rate), so "
-                  "their changes are best read in sigmas. The closed-form noise sigma relative "
-                  "to the value is " + ", ".join(f"`{i}` {sigma[i] / abs(default[i]):.2g}"
-                                                 for i in sigma) + "."]
-        if spread:
-            n_seeds = len({r["variant"] for r in seeds})
-            lines[-1] += (f" Across the {n_seeds} seeds the values scatter by "
-                          f"{min(spread):.2f}-{max(spread):.2f} sigma (standard deviation; 1 "
-                          "expected). A total whose sigma is a sizeable fraction of it cannot be "
-                          "pinned down by one realisation, whatever the other choices.")
-    return "\n".join(lines)
+            for v in lists[c]:
+                opts = _variant_options(options, c, v)
+                is_def = v == base[c]
+                rows.append(_row(ev, i, c, v, opts, is_def, method, options, n_sigma,
+                                 negligible_rel))
+    return SensitivityResult(tuple(rows), tuple(ids), lists, options, durations, n_seeds,
+                             n_paired, float(n_sigma), float(negligible_rel), reference,
+                             deterministic, sigma0, spread)
+
+
+def _seed_row(id_: str, method: str, spread: float, sigma: float, n: int) -> SensitivityRow:
+    if method == SPREAD:
+        se = spread_std_error(sigma, n)
+        return SensitivityRow(id_, "seed", n, False, SPREAD, spread, sigma, spread - sigma, se,
+                              sigma, n, NOISE_SPREAD)
+    # noise off: the seed does not enter, the number is the same for every seed
+    return SensitivityRow(id_, "seed", n, False, CLOSED_FORM, 0.0, 0.0, 0.0, 0.0, 0.0, 0,
+                          UNCHANGED)
+
+
+def _row(ev: _Evaluator, id_: str, choice: str, v: Any, opts: SimOptions, is_def: bool,
+         method: str, base: SimOptions, n_sigma: float, negligible_rel: float
+         ) -> SensitivityRow:
+    sigma = ev.sigma(id_, opts)
+    if method in (CLOSED_FORM, SIMULATED):
+        f = ev.closed_form if method == CLOSED_FORM else ev.simulated
+        ref, val = f(id_, base), f(id_, opts)
+        shift, se, n = val - ref, 0.0, 0
+    else:
+        d_runs = ev.ensemble(id_, base, ev.n_seeds, independent=False)
+        ref = float(d_runs.mean())
+        if is_def:
+            val, shift, se, n = ref, 0.0, 0.0, 0
+        elif method == PAIRED:
+            n = ev.n_paired
+            v_runs = ev.ensemble(id_, opts, n, independent=False)
+            shift, se = paired_shift(v_runs, d_runs[:n])
+            val = ref + shift
+        else:                                                   # INDEPENDENT
+            n = ev.n_seeds
+            v_runs = ev.ensemble(id_, opts, n, independent=True)
+            shift, se = independent_shift(v_runs, d_runs)
+            val = float(v_runs.mean())
+    verd = DEFAULT if is_def else verdict(shift, se, ref, n_sigma, negligible_rel)
+    return SensitivityRow(id_, choice, v, is_def, method, float(val), float(ref), float(shift),
+                          float(se), float(sigma), n, verd)
+
+
+# --------------------------------------------------------------------------- the heat map's numbers
+
+@dataclass(frozen=True)
+class ChangeMatrix:
+    """Per id and choice, the largest change judged an effect.
+
+    Attributes
+    ----------
+    ids : tuple of str
+    choices : tuple of str
+    magnitude : ndarray, shape (n_ids, n_choices)
+        Largest |rel_change| over the variants with the verdict "effect" (0 if none). Seed
+        column of an id with noise: its relative noise spread, spread / |reference|.
+    signed : ndarray, shape (n_ids, n_choices)
+        That change, signed (the seed column: the spread, positive).
+    variant : ndarray of object, shape (n_ids, n_choices)
+        The variant behind it (None where no variant has an effect; the realisation count in
+        the seed column).
+    verdict : ndarray of str, shape (n_ids, n_choices)
+        "effect" if any variant has an effect, else "no effect" if any is within the noise or
+        rounding, else "unchanged"; "noise spread" in the seed column of an id with noise.
+    method : ndarray of str, shape (n_ids, n_choices)
+    """
+
+    ids: tuple
+    choices: tuple
+    magnitude: np.ndarray
+    signed: np.ndarray
+    variant: np.ndarray
+    verdict: np.ndarray
+    method: np.ndarray
+
+
+def max_abs_change(result: SensitivityResult) -> ChangeMatrix:
+    """The largest effect of every (id, choice) of a sensitivity table."""
+    ids, choices = result.ids, result.choices
+    shape = (len(ids), len(choices))
+    mag, signed = np.zeros(shape), np.zeros(shape)
+    var = np.full(shape, None, dtype=object)
+    verd = np.full(shape, UNCHANGED, dtype=object)
+    meth = np.full(shape, "", dtype=object)
+    for a, i in enumerate(ids):
+        for b, c in enumerate(choices):
+            rs = [r for r in result.rows_for(i, c) if not r.is_default]
+            if not rs:
+                continue
+            meth[a, b] = rs[0].method
+            if rs[0].verdict == NOISE_SPREAD:
+                verd[a, b], var[a, b] = NOISE_SPREAD, rs[0].variant
+                ref = abs(result.reference_deg[i])
+                mag[a, b] = signed[a, b] = rs[0].value / ref if ref else np.inf
+                continue
+            eff = [r for r in rs if r.verdict == EFFECT]
+            if eff:
+                r = max(eff, key=lambda r: abs(r.rel_change))
+                mag[a, b], signed[a, b], var[a, b] = abs(r.rel_change), r.rel_change, r.variant
+                verd[a, b] = EFFECT
+            elif any(r.verdict == NO_EFFECT for r in rs):
+                verd[a, b] = NO_EFFECT
+    return ChangeMatrix(tuple(ids), tuple(choices), mag, signed, var, verd, meth)
 
 
 # --------------------------------------------------------------------------- truncation error
@@ -626,6 +829,15 @@ def taylor_update_angle_rad(phi_rad: "float | np.ndarray", order: int | None) ->
     The excess over |phi| is computed without cancellation, from the series tails
     rc = cos x - c and rs = sin(x)/x - s:  2 atan(x (s rc - c rs) / (c cos x + x s sin x)),
     so that it stays accurate to rounding relative to itself even when it is 1e-15 of phi.
+
+    Parameters
+    ----------
+    phi_rad : float or ndarray, shape (...)
+    order : int or None
+
+    Returns
+    -------
+    ndarray, shape (...), rad
     """
     phi = np.abs(np.asarray(phi_rad, dtype=float))
     return phi + _taylor_excess_rad(phi, order)
@@ -666,37 +878,57 @@ def taylor_drift_deg(rate_dps: "float | np.ndarray", duration_s: float, fs_hz: f
     signed like the rate. For a run whose clean and measured rates are both along the roll axis,
     the change of the roll error (clean - disturbed) caused by the truncation is
     taylor_drift_deg(clean rate) - taylor_drift_deg(measured rate), exactly.
+
+    Parameters
+    ----------
+    rate_dps : float or ndarray, shape (...)
+
+    Returns
+    -------
+    ndarray, shape (...), deg
     """
-    _check_length(duration_s, fs_hz, minor_steps)
+    opts = SimOptions(fs_hz=fs_hz, minor_steps=minor_steps)
+    _check_length(duration_s, opts)
     n_up = n_samples(duration_s, fs_hz) // minor_steps
     r = np.asarray(rate_dps, dtype=float) * DEG
     phi = np.abs(r) * minor_steps / fs_hz
     return np.sign(r) * n_up * _taylor_excess_rad(phi, order) * RAD
 
 
-def taylor_change_deg(id_: str, order: int | None, duration_s: float = PAPER_DURATION_S,
-                      fs_hz: float = DEFAULT_FS_HZ, minor_steps: int | None = None,
-                      conventions: Conventions = Conventions()) -> float:
+def taylor_change_deg(id_: str, order: int | None, duration_s: float | None = None,
+                      options: SimOptions = SimOptions()) -> float:
     """Predicted change of a scale-factor-only id's roll error from a Taylor-truncated update, deg.
 
-    The clean rate omega_i and the measured rate omega_i (1 + dK/K) (clipped at the range when
-    the conventions saturate) are both along the roll axis, so each run is a rotation about a
-    fixed axis and the truncation only changes its angle: the change of clean - disturbed is
-    taylor_drift_deg(omega_i) - taylor_drift_deg(omega_meas), exactly (the coning term is zero).
+    The clean rate omega_i and the measured rate omega_i (1 + dK/K) of Eq. 1 (clipped at the
+    range when the conventions saturate) are both along the roll axis, so each run is a rotation
+    about a fixed axis and the truncation only changes its angle: the change of clean -
+    disturbed is taylor_drift_deg(omega_i) - taylor_drift_deg(omega_meas), exactly (the coning
+    term is zero).
+
+    Parameters
+    ----------
+    id_ : str
+    order : int or None
+    duration_s : float, optional
+        Default: the id's read time.
+    options : SimOptions
+        Sample rate, minor steps and conventions of the run (its taylor_order is ignored).
 
     Raises
     ------
     ValueError
         If the id is not a scale-factor-only experiment.
     """
-    c = CASES[_check_id(id_)]
+    c = _case(id_)
     if c.sources != ErrorSources.only("scale_factor"):
         raise ValueError(f"id: {id_!r} is not a scale-factor-only experiment; the prediction "
                          "holds only for a rotation about the roll axis")
+    t = c.t_s if duration_s is None else duration_s
     spec = get_gyro(c.gyro)
-    ms = experiment.DEFAULT_MINOR_STEPS if minor_steps is None else minor_steps
-    meas = c.rate_dps * (1.0 + scale_factor_error(spec, conventions))
-    if conventions.saturate:
+    conv = options.conventions
+    meas = c.rate_dps * (1.0 + scale_factor_error(spec, conv))
+    if conv.saturate:
         meas = float(np.clip(meas, -spec.range_dps, spec.range_dps))
-    return float(taylor_drift_deg(c.rate_dps, duration_s, fs_hz, ms, order)
-                 - taylor_drift_deg(meas, duration_s, fs_hz, ms, order))
+    fs, ms = options.fs_hz, options.minor_steps
+    return float(taylor_drift_deg(c.rate_dps, t, fs, ms, order)
+                 - taylor_drift_deg(meas, t, fs, ms, order))
