@@ -533,12 +533,59 @@ def test_euler_near_gimbal_lock_rebuilds_the_dcm():
     assert_allclose(got[:, 1], pitch, atol=np.sqrt(8 * U))
 
 
+def _dcm_by_hand(roll, pitch_cos, pitch_sin, yaw):
+    """R (reference -> body) of ZYX angles, element by element (Eq. 28), from cos and sin of the
+    pitch given separately, so that a pitch within 1e-7 deg of 90 deg keeps its cosine."""
+    sr, cr, sy, cy = np.sin(roll), np.cos(roll), np.sin(yaw), np.cos(yaw)
+    cp, sp = pitch_cos, pitch_sin
+    return np.array([[cp * cy, cp * sy, -sp],
+                     [sr * sp * cy - cr * sy, sr * sp * sy + cr * cy, sr * cp],
+                     [cr * sp * cy + sr * sy, cr * sp * sy - sr * cy, cr * cp]])
+
+
+def test_dcm_by_hand_is_the_papers_matrix():
+    # the hand-written matrix above is the one scipy composes (checked away from 90 deg)
+    e = np.array([0.4, -0.7, 2.1])
+    assert_allclose(_dcm_by_hand(e[0], np.cos(e[1]), np.sin(e[1]), e[2]), _dcm_from_euler(e),
+                    atol=4e-16)
+
+
+@pytest.mark.parametrize("sign", [1.0, -1.0])
+@pytest.mark.parametrize("delta_deg", [1e-4, 1e-6, 1e-7, 1e-9, 1e-12])
+def test_pitch_within_1e6_deg_of_90_reads_back(sign, delta_deg):
+    """pitch = +-(90 deg - delta): cos(pitch) = sin(delta) is exact to rounding, and so is the
+    matrix; the arctangent of (sin, cos) reads pitch back to the rounding of 90 deg (1.4e-14 deg),
+    while the arcsine of -r13 = cos(delta), which rounds to 1 for delta < 1e-6 deg, loses it."""
+    d = np.radians(delta_deg)
+    r = _dcm_by_hand(0.3, np.sin(d), sign * np.cos(d), -1.2)
+    pitch_deg = np.degrees(dcm_to_euler(r)[1])
+    assert abs(pitch_deg - sign * (90.0 - delta_deg)) <= 1e-9
+    # q -> R -> angles too: the quaternion of that attitude keeps pitch to the same 1e-9 deg
+    q = Rotation.from_matrix(r.T).as_quat()
+    assert abs(np.degrees(quat_to_euler(q)[1]) - sign * (90.0 - delta_deg)) <= 1e-9 + \
+        np.degrees(np.sqrt(8 * U))   # the quaternion itself is rounded: sqrt(eps)-level angle
+    if 1e-9 < delta_deg <= 1e-6:
+        # what the fix is for: Eq. 29's arcsine is off by more than 1e-9 deg here (closer to
+        # 90 deg it returns exactly 90, off by delta itself)
+        asin_deg = np.degrees(np.arcsin(np.clip(-r[0, 2], -1, 1)))
+        assert abs(asin_deg - sign * (90.0 - delta_deg)) > 1e-9
+
+
 # --------------------------------------------------------------------------- small functions
 
 def test_wrap_deg():
     assert_array_equal(wrap_deg([180.0, -180.0, 540.0, -540.0, 0.0, 360.0, -360.0, 190.0]),
                        [180.0, 180.0, 180.0, 180.0, 0.0, 0.0, 0.0, -170.0])
     assert wrap_deg(-179.5) == -179.5
+    # angles already in (-180, 180] come back bit for bit, however small (no rounding to a
+    # multiple of ulp(180) = 2.8e-14)
+    assert wrap_deg(1e-15) == 1e-15
+    assert wrap_deg(-1e-16) == -1e-16
+    assert wrap_deg(5e-324) == 5e-324
+    inside = np.random.default_rng(7).uniform(-180.0, 180.0, 300) * 10.0 ** -np.arange(300)
+    assert_array_equal(wrap_deg(inside), inside)
+    mixed = wrap_deg([1e-15, 540.0, -1e-16, -180.0])
+    assert_array_equal(mixed, [1e-15, 180.0, -1e-16, 180.0])
     rng = np.random.default_rng(6)
     a = np.concatenate([rng.uniform(-1e4, 1e4, 10000),
                         180.0 + 360.0 * rng.integers(-20, 20, 10000)
@@ -554,6 +601,7 @@ def test_wrap_deg():
 
 def test_wrap_rad():
     assert_array_equal(wrap_rad([np.pi, -np.pi, 3 * np.pi, 0.0]), [np.pi, np.pi, np.pi, 0.0])
+    assert wrap_rad(1e-17) == 1e-17 and wrap_rad(-1e-300) == -1e-300
     x = np.array([np.nextafter(np.pi, 4.0), np.nextafter(-np.pi, -4.0), 7.0, -7.0])
     w = wrap_rad(x)
     assert np.all((w > -np.pi) & (w <= np.pi))
@@ -597,6 +645,51 @@ def test_rotation_vectors_two_sample_term():
         exp = [_savage_phi(d[k * l:(k + 1) * l], d[k * l - 1] if k else np.zeros(3))
                for k in range(4)]
         assert_allclose(rotation_vectors(d, l), exp, rtol=1e-14, atol=1e-17)
+
+
+def _rotation_vectors_reference(inc, l, coning=True, previous=None):
+    """Eqs. 13-19 in plain vectorised form over (..., n_updates, l, 3) arrays: the formulation
+    attitude._rotation_vectors computes step by step (it must agree bit for bit, so that
+    speeding the loop up changes no result)."""
+    lead = inc.shape[:-2]
+    d = inc.reshape(*lead, inc.shape[-2] // l, l, 3)
+    alpha = d.sum(axis=-2)
+    if not coning:
+        return alpha
+    prev = np.empty_like(inc)
+    prev[..., 1:, :] = inc[..., :-1, :]
+    prev[..., 0, :] = 0.0 if previous is None else previous
+    a = prev.reshape(d.shape) / 6.0
+    if l > 1:
+        a += np.cumsum(d, axis=-2)
+        a -= d
+    ax, ay, az = a[..., 0], a[..., 1], a[..., 2]
+    dx, dy, dz = d[..., 0], d[..., 1], d[..., 2]
+    alpha[..., 0] += 0.5 * (ay * dz - az * dy).sum(axis=-1)
+    alpha[..., 1] += 0.5 * (az * dx - ax * dz).sum(axis=-1)
+    alpha[..., 2] += 0.5 * (ax * dy - ay * dx).sum(axis=-1)
+    return alpha
+
+
+@pytest.mark.parametrize("minor_steps", [1, 2, 3, 4, 7, 8, 10])
+def test_rotation_vectors_equal_the_vectorised_form_bit_for_bit(minor_steps):
+    rng = np.random.default_rng(minor_steps)
+    for shape in [(minor_steps * 6, 3), (4, 2, minor_steps * 5, 3)]:
+        inc = rng.normal(size=shape) * 10.0 ** rng.uniform(-6, 0)
+        previous = rng.normal(size=shape[:-2] + (3,))
+        for prev in (None, previous):
+            for coning in (True, False):
+                got = attitude._rotation_vectors(inc, minor_steps, coning, prev)
+                ref = _rotation_vectors_reference(inc, minor_steps, coning, prev)
+                assert got.shape == ref.shape
+                assert_array_equal(got, ref)
+                # C-contiguous like the reference: later reductions round by layout
+                assert got.flags.c_contiguous
+        # and Savage's recursion written out, to rounding
+        d = inc.reshape(-1, 3)[:minor_steps * 6]
+        exp = [_savage_phi(d[k * minor_steps:(k + 1) * minor_steps],
+                           d[k * minor_steps - 1] if k else np.zeros(3)) for k in range(6)]
+        assert_allclose(rotation_vectors(d, minor_steps), exp, rtol=1e-13, atol=1e-15)
 
 
 def test_integrate_crosses_internal_blocks():

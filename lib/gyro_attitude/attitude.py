@@ -4,8 +4,8 @@ Quaternions are stored scalar-last, [q1, q2, q3, q0], the order of the paper's E
 scipy.spatial.transform.Rotation.from_quat. Q maps body (mobile frame m) to reference (frame I):
 Q_n = Q_{n-1} (x) q(phi_n) (Eq. 7), with the body rotation vector phi_n on the right, which is
 what Eq. 4's matrix computes (dQ/dt = 1/2 Q (x) omega; Eq. 2 as extracted writes the product the
-other way round, see reading-notes.md). The body rate is omega = omega_x i + omega_y j + omega_z k
-(Eq. 3 as extracted prints omega_x for the j component).
+other way round, which would rotate about reference-frame axes). The body rate is
+omega = omega_x i + omega_y j + omega_z k (Eq. 3 as extracted prints omega_x for the j component).
 
 API
 ---
@@ -15,9 +15,10 @@ quaternion_increments(phi, order=None)
     q(phi_n) exactly (Eq. 9) or Taylor-truncated (Eqs. 22-23).
 integrate(increments, minor_steps=1, order=None, coning=True, q0=None)
     The whole algorithm: quaternion history, normalised after every update (Eqs. 7, 24-25).
-quat_multiply, quat_to_dcm, dcm_to_euler, quat_to_euler, wrap_deg, exact_quaternion
-    Quaternion product, Eq. 26 DCM, Eq. 29 Euler angles (four-quadrant), angle wrapping, and
-    the exact rotation of a constant rate.
+quat_multiply, quat_to_dcm, dcm_to_euler, quat_to_euler, wrap_deg, wrap_rad, exact_quaternion
+    Quaternion product, Eq. 26 DCM, Eq. 29 Euler angles (four-quadrant arctangents, pitch
+    accurate up to +-90 deg), angle wrapping to (-180, 180] deg / (-pi, pi] (in-range values
+    returned unchanged), and the exact rotation of a constant rate.
 """
 
 from __future__ import annotations
@@ -71,8 +72,8 @@ def rotation_vectors(increments: np.ndarray, minor_steps: int = 1,
     -----
     Eq. 16 as extracted multiplies by alpha(t_l); Savage (1998) multiplies by the
     increment: Delta beta_l = 1/2 (alpha_{l-1} + Delta alpha_{l-1} / 6) x Delta alpha_l, with
-    alpha and beta restarting from zero at every update (Eqs. 14, 18, fixed as in
-    reading-notes.md). Delta alpha_{l-1} at the first minor step is the last minor increment of
+    alpha and beta restarting from zero at every update (Eqs. 14 and 18 with Savage's resets).
+    Delta alpha_{l-1} at the first minor step is the last minor increment of
     the previous update (zero before the first), Savage's previous-cycle term; with one minor
     step per update this is the classical two-sample correction (1/12) Delta alpha_{n-1} x
     Delta alpha_n.
@@ -81,34 +82,60 @@ def rotation_vectors(increments: np.ndarray, minor_steps: int = 1,
     return _rotation_vectors(inc, minor_steps, coning)
 
 
+# numpy sums fewer than 8 terms in order, more pairwise (8 partial sums): below this many minor
+# steps the loop in _rotation_vectors accumulates the coning sum in place, in numpy's order
+_SEQUENTIAL_SUM_MAX = 7
+
+
 def _rotation_vectors(inc: np.ndarray, minor_steps: int, coning: bool,
                       previous: np.ndarray | None = None) -> np.ndarray:
-    """phi for already-checked increments; ``previous`` is the minor increment before inc[0]."""
+    """phi for already-checked increments; ``previous`` is the minor increment before inc[0].
+
+    One pass over the minor steps on contiguous component arrays (shape (..., n_updates) each),
+    with the arithmetic of the vectorised form of Eqs. 13-19 step for step: alpha_l by running
+    sums (np.cumsum's order), each term 1/2 (alpha_{l-1} + Delta alpha_{l-1} / 6) x Delta
+    alpha_l, summed in np.sum's order, so that the result is bit for bit that of the plain
+    vectorised form (tests/test_attitude.py, _rotation_vectors_reference), in half the time.
+    """
     lead = inc.shape[:-2]
-    n_up = inc.shape[-2] // minor_steps
-    d = inc.reshape(*lead, n_up, minor_steps, 3)
-    alpha = d.sum(axis=-2)                                        # Eqs. 13, 15
+    l = minor_steps
+    n_up = inc.shape[-2] // l
+    d = inc.reshape(*lead, n_up, l, 3)
     if not coning:
-        return alpha
-    # Delta alpha_{l-1}: the minor increment before each one (Savage's previous-cycle term)
-    prev = np.empty_like(inc)
-    prev[..., 1:, :] = inc[..., :-1, :]
-    prev[..., 0, :] = 0.0 if previous is None else previous
-    prev = prev.reshape(d.shape)
-    # alpha_{l-1} + Delta alpha_{l-1} / 6, alpha restarting at 0 every update (Eq. 14)
-    a = prev / 6.0
-    if minor_steps > 1:
-        a += np.cumsum(d, axis=-2)
-        a -= d
-    ax, ay, az = a[..., 0], a[..., 1], a[..., 2]
-    dx, dy, dz = d[..., 0], d[..., 1], d[..., 2]
-    # 1/2 a x Delta alpha_l summed over the minor steps (Eqs. 16-17 fixed, 19), by components
-    # (np.cross on (..., 3) arrays is several times slower)
-    alpha[..., 0] += 0.5 * (ay * dz - az * dy).sum(axis=-1)
-    alpha[..., 1] += 0.5 * (az * dx - ax * dz).sum(axis=-1)
-    alpha[..., 2] += 0.5 * (ax * dy - ay * dx).sum(axis=-1)
-    # Eq. 11: phi = alpha + beta (its third line, extracted as phi_x, is phi_z = alpha_z + beta_z)
-    return alpha
+        return d.sum(axis=-2)                                     # Eqs. 13, 15
+    comp = np.moveaxis(d, (-2, -1), (0, 1)).copy()                # (l, 3, ..., n_up)
+    # Delta alpha_{l-1} before minor step 0: the last minor increment of the previous update
+    # (Savage's previous-cycle term), ``previous`` before the first
+    first_prev = np.empty_like(comp[0])
+    first_prev[..., 1:] = comp[l - 1][..., :-1]
+    first_prev[..., 0] = 0.0 if previous is None else \
+        np.moveaxis(np.broadcast_to(previous, lead + (3,)), -1, 0)
+    alpha = comp[0].copy()                # alpha_l, restarting at 0 every update (Eqs. 13-14)
+    in_place = l <= _SEQUENTIAL_SUM_MAX
+    beta = np.zeros_like(alpha) if in_place else np.empty((3,) + lead + (n_up, l))
+    for j in range(l):
+        dj = comp[j]
+        if j:
+            alpha += dj
+        # alpha_{l-1} + Delta alpha_{l-1} / 6 (Eq. 14): (prev / 6 + alpha_l) - Delta alpha_l
+        a = (first_prev if j == 0 else comp[j - 1]) / 6.0
+        if l > 1:
+            a += alpha
+            a -= dj
+        # a x Delta alpha_l by components (np.cross on (..., 3) arrays is several times slower)
+        terms = (a[1] * dj[2] - a[2] * dj[1], a[2] * dj[0] - a[0] * dj[2],
+                 a[0] * dj[1] - a[1] * dj[0])
+        for c in range(3):
+            if in_place:
+                beta[c] += terms[c]
+            else:
+                beta[c, ..., j] = terms[c]
+    # Eq. 11: phi = alpha + beta, beta = 1/2 sum_l a x Delta alpha_l (Eqs. 16-17 fixed, 19); its
+    # third line, extracted as phi_x, is phi_z = alpha_z + beta_z
+    alpha += 0.5 * (beta if in_place else beta.sum(axis=-1))
+    # back to (..., n_updates, 3) in memory too: later reductions over the last axis (einsum in
+    # quaternion_increments) round in an order that depends on the layout
+    return np.ascontiguousarray(np.moveaxis(alpha, 0, -1))
 
 
 def quaternion_increments(phi: np.ndarray, order: int | None = None) -> np.ndarray:
@@ -301,7 +328,7 @@ def quat_to_dcm(q: np.ndarray) -> np.ndarray:
 
     R maps reference-frame vectors into the body frame (R = C_b^n transposed); its elements
     are those of Eq. 28: r13 = -sin(theta), r23 = sin(phi) cos(theta), r33 = cos(phi) cos(theta)
-    (the extracted r33 line and the lines r34, r35 are debris, reading-notes.md).
+    (the extracted r33 line and the lines r34, r35 are debris of the text extraction).
 
     Parameters
     ----------
@@ -328,7 +355,7 @@ def quat_to_dcm(q: np.ndarray) -> np.ndarray:
 
 
 def dcm_to_euler(r: np.ndarray) -> np.ndarray:
-    """Roll, pitch, yaw (rad) from the Eq. 26/28 matrix, with the four-quadrant arctangent (Eq. 29).
+    """Roll, pitch, yaw (rad) from the Eq. 26/28 matrix, with four-quadrant arctangents (Eq. 29).
 
     Parameters
     ----------
@@ -341,15 +368,21 @@ def dcm_to_euler(r: np.ndarray) -> np.ndarray:
 
     Notes
     -----
-    roll = atan2(r23, r33) and pitch = asin(-r13) as in Eq. 29. Yaw is Eq. 29's
-    atan2(r12, r11) written through roll, atan2(sin(roll) r31 - cos(roll) r21,
-    cos(roll) r22 - sin(roll) r32): the same angle for an orthonormal R, but at +-90 deg pitch,
-    where r12, r11, r23 and r33 are rounding noise, it keeps roll and yaw consistent, so the
-    angles still rebuild R (tests/test_attitude.py, gimbal lock).
+    roll = atan2(r23, r33) as in Eq. 29. Pitch is Eq. 29's asin(-r13) written as
+    atan2(-r13, hypot(r23, r33)) (hypot(r23, r33) = cos(pitch) for an orthonormal R): the same
+    angle, but the arcsine loses half the digits near +-90 deg, where sin(pitch) = -r13 rounds
+    to +-1 while cos(pitch) is still resolved (the arcsine of the largest float below 1 is
+    8.5e-7 deg short of 90 deg, so 90 deg - 1e-7 deg reads as 90 deg; the arctangent reads it
+    to the rounding of 90 deg, 1.4e-14 deg). Yaw is Eq. 29's atan2(r12, r11)
+    written through roll, atan2(sin(roll) r31 - cos(roll) r21, cos(roll) r22 - sin(roll) r32):
+    the same angle for an orthonormal R, but at +-90 deg pitch, where r12, r11, r23 and r33 are
+    rounding noise, it keeps roll and yaw consistent, so the angles still rebuild R
+    (tests/test_attitude.py, gimbal lock).
     """
     r = np.asarray(r, dtype=float)
-    roll = np.arctan2(r[..., 1, 2], r[..., 2, 2])
-    pitch = np.arcsin(np.clip(-r[..., 0, 2], -1.0, 1.0))
+    r23, r33 = r[..., 1, 2], r[..., 2, 2]
+    roll = np.arctan2(r23, r33)
+    pitch = np.arctan2(-r[..., 0, 2], np.hypot(r23, r33))
     # yaw = arctan2(r12, r11) written through roll (Rz(yaw) = Ry(pitch)^T Rx(roll)^T R): the same
     # angle, but it stays consistent with roll at +-90 deg pitch, where r12, r11, r23, r33 are
     # rounding noise and roll and yaw computed separately do not rebuild R
@@ -363,15 +396,33 @@ def quat_to_euler(q: np.ndarray) -> np.ndarray:
     return dcm_to_euler(quat_to_dcm(q))
 
 
+def _wrap(a: np.ndarray, half: float) -> np.ndarray:
+    """a wrapped to (-half, half]; values already inside are returned unchanged (bit for bit)."""
+    inside = (a > -half) & (a <= half)
+    if np.all(inside):
+        return a.copy() if a.ndim else a[()]
+    w = half - np.mod(half - a, 2 * half)
+    w = w + 2 * half * (w == -half)           # np.mod can round up to 2 half just above half
+    return np.where(inside, a, w)[()]
+
+
 def wrap_rad(angle: np.ndarray) -> np.ndarray:
-    """Angles wrapped to (-pi, pi]."""
-    a = np.asarray(angle, dtype=float)
-    w = np.pi - np.mod(np.pi - a, 2 * np.pi)
-    return w + 2 * np.pi * (w == -np.pi)      # np.mod can round up to 2 pi just above pi
+    """Angles wrapped to (-pi, pi]; angles already in that range are returned unchanged."""
+    return _wrap(np.asarray(angle, dtype=float), np.pi)
 
 
 def wrap_deg(angle_deg: np.ndarray) -> np.ndarray:
-    """Angles wrapped to (-180, 180] degrees."""
-    a = np.asarray(angle_deg, dtype=float)
-    w = 180.0 - np.mod(180.0 - a, 360.0)
-    return w + 360.0 * (w == -180.0)          # np.mod can round up to 360 just above 180
+    """Angles wrapped to (-180, 180] degrees; angles already in that range are returned unchanged.
+
+    Parameters
+    ----------
+    angle_deg : array_like, shape (...)
+
+    Returns
+    -------
+    ndarray, shape (...) (a float for a scalar input)
+        180 -> 180, -180 -> 180, 540 -> 180. An angle inside (-180, 180] is kept exactly: the
+        formula 180 - mod(180 - a, 360) alone would round a to a multiple of ulp(180) = 2.8e-14
+        deg (1e-15 -> 0), a relative error of 3e-9 for a 1e-5 deg attitude error.
+    """
+    return _wrap(np.asarray(angle_deg, dtype=float), 180.0)

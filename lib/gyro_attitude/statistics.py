@@ -1,10 +1,11 @@
-"""Monte-Carlo statistics of the noise-only attitude error (issue 5).
+"""Monte-Carlo statistics of the noise-only attitude error.
 
 The paper shows one noise realisation per gyro (Figs. 5-7, "noise only"); whether a curve is
 typical needs the distribution. Here many seeded realisations of the experiment of Fig. 4 are
 run with only the noise term nu of Eq. 1 switched on, vectorised over realisations (a leading
 batch axis, no Python loop over them), in chunks of realisations so memory stays bounded, and
-their spread is compared with the closed form.
+their spread is compared with the closed form. Everything here computes and returns plain
+results; the plots, result rows and text are in gyro_attitude.report.statistics.
 
 Equations
 ---------
@@ -24,74 +25,73 @@ at level 1 - a.                                                                 
 Exceedance: P(|e| > k s) = 2 (1 - Phi(k)) (k = 3: 0.0027); the count of realisations beyond k s
 is Binomial(n, p), its fraction given with the Clopper-Pearson interval.                    (S4)
 
+The quantiles come from scipy.special (chdtri, ndtri, betaincinv), the same functions behind
+scipy.stats' chi2, norm and beta, without the cost of importing scipy.stats.
+
 Reproducibility: realisations run in chunks of ``chunk_size``; chunk j draws its noise from
-numpy.random.default_rng(SeedSequence(seed).spawn(n_chunks)[j]). The same (seed, chunk_size,
-n_realisations) give byte-identical results on every run; a different chunk_size gives other
-(equally valid) realisations.
+numpy.random.default_rng(SeedSequence(options.seed).spawn(n_chunks)[j]). The same (seed,
+chunk_size, n_realisations) give byte-identical results on every run; a different chunk_size
+gives other (equally valid) realisations.
 
 API
 ---
-DEFAULT_CHUNK, DEFAULT_TIMES_S, DEFAULT_LEVEL
-    Realisations per chunk (bounded memory), comparison times, interval level.
+DEFAULT_CHUNK, DEFAULT_TIMES_S, DEFAULT_LEVEL, CHANNEL_NAMES
+    Realisations per chunk (bounded memory), comparison times, interval level, channel names.
 chunk_seeds(seed, n_realisations, chunk_size)
     The (start, stop, SeedSequence) of each chunk.
-simulate_ensemble(gyro, profile_dps, n_realisations, ..., reduce=None)
-    experiment.simulate for n_realisations copies of one profile, chunked; an ErrorRun with a
-    leading batch axis, or whatever ``reduce`` keeps of each chunk, concatenated.
-noise_ensemble(gyro, n_realisations=1000, duration_s=10, fs_hz=1000, rate_dps=0, ...)
+simulate_ensemble(gyro, profile_dps, n_realisations, accel_ms2, sources, options, chunk_size,
+                  reduce=None, final_only=False)
+    experiment.simulate for n_realisations copies of one profile, chunked, the clean attitude
+    integrated once; an ErrorRun with a leading batch axis, or what ``reduce`` keeps of each
+    chunk, concatenated.
+noise_ensemble(gyro, n_realisations, duration_s, rate_dps, options, chunk_size)
     The noise-only ensemble (sources = ErrorSources.only("noise")), an ErrorRun batch.
 Envelope, envelope(run, channel=0)
     Mean and std over realisations vs time, with the closed-form std (S1).
 std_ratio_interval(n, level)
     Interval (S2) of S / s.
-compare_closed_form(env, times_s, level)
+ClosedFormCheck, compare_closed_form(env, times_s, level)
     Empirical / closed-form std at given times, with (S2) and the mean bound (S3).
-exceedance(values_deg, sigma_deg, k, level)
+Exceedance, exceedance(values_deg, sigma_deg, k, level)
     Fraction of |values| > k sigma with its expected value and interval (S4).
-NoiseStudy, noise_study(gyro, ...), noise_studies(gyros, ..., seed)
+NoiseStudy, noise_study(gyro, ...), noise_studies(gyros, ..., options)
     Ensemble, envelope, comparison and exceedance of one gyro, keeping only small arrays; the
-    same for several gyros, gyro i with seed + i (independent realisations per gyro).
-noise_rows, noise_markdown
-    results/noise_statistics.csv rows and the "what we see" text computed from them.
-plot_envelopes
-    One panel per gyro (envelopes vs the closed form) and a log-log panel of std vs time.
+    same for several gyros, gyro i with seed options.seed + i (independent realisations).
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from typing import Callable, Mapping, Sequence
 
 import numpy as np
-from scipy import stats
+from scipy import special
 
-from . import closed_form, experiment
-from .experiment import DEFAULT_FS_HZ, DEFAULT_MINOR_STEPS, ErrorRun
-from .sensors import Conventions, ErrorSources, GyroSpec, _check_open_unit, resolve_gyro
+from . import attitude, closed_form, experiment
+from ._validate import check_count, check_open_unit, check_positive, grid_index
+from .experiment import ErrorRun, SimOptions
+from .sensors import ErrorSources, GyroSpec, measure, resolve_gyro
+from .units import DEG, RAD
 
-__all__ = ["DEFAULT_CHUNK", "DEFAULT_TIMES_S", "DEFAULT_LEVEL", "chunk_seeds",
+__all__ = ["DEFAULT_CHUNK", "DEFAULT_TIMES_S", "DEFAULT_LEVEL", "CHANNEL_NAMES", "chunk_seeds",
            "simulate_ensemble", "noise_ensemble", "Envelope", "envelope", "std_ratio_interval",
-           "compare_closed_form", "exceedance", "NoiseStudy", "noise_study", "noise_studies",
-           "noise_rows",
-           "noise_markdown", "plot_envelopes", "CHANNEL_NAMES"]
+           "ClosedFormCheck", "compare_closed_form", "Exceedance", "exceedance", "NoiseStudy",
+           "noise_study", "noise_studies"]
 
-# 20 realisations x 10,000 samples x 3 axes: 4.8 MB per float64 array inside simulate, against
+# 20 realisations x 10,000 samples x 3 axes: 4.8 MB per float64 array inside a chunk, against
 # 240 MB per array for 1,000 at once. Measured on the 2-core reference machine (1,000 x 10 s
-# noise-only runs): chunks of 10-20 take 4.1-4.8 s, of 100 7.9 s, of 500 14 s (cache effects).
+# noise-only runs at 1 kHz): chunks of 10-20 take 4.1-4.8 s, of 100 7.9 s, of 500 14 s (cache
+# effects).
 DEFAULT_CHUNK = 20
 DEFAULT_TIMES_S = (1.0, 5.0, 10.0)
 DEFAULT_LEVEL = 0.95
 CHANNEL_NAMES = ("roll", "pitch", "yaw")
 
 
-def _check_count(name: str, value, minimum: int = 1) -> int:
-    if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < minimum:
-        raise ValueError(f"{name}: must be an integer >= {minimum}, got {value!r}")
-    return int(value)
-
-
-def _check_level(level) -> float:
-    return _check_open_unit("level", level)
+def _check_options(options) -> SimOptions:
+    if not isinstance(options, SimOptions):
+        raise ValueError(f"options: must be a SimOptions, got {type(options).__name__}")
+    return options
 
 
 def chunk_seeds(seed: int, n_realisations: int,
@@ -108,9 +108,9 @@ def chunk_seeds(seed: int, n_realisations: int,
     list of (start, stop, SeedSequence)
         Chunk j covers realisations start..stop-1 and draws from SeedSequence(seed).spawn(...)[j].
     """
-    seed = _check_count("seed", seed, 0)
-    n = _check_count("n_realisations", n_realisations)
-    m = _check_count("chunk_size", chunk_size)
+    seed = check_count("seed", seed, 0)
+    n = check_count("n_realisations", n_realisations)
+    m = check_count("chunk_size", chunk_size)
     starts = list(range(0, n, m))
     children = np.random.SeedSequence(seed).spawn(len(starts))
     return [(s, min(s + m, n), c) for s, c in zip(starts, children)]
@@ -118,29 +118,39 @@ def chunk_seeds(seed: int, n_realisations: int,
 
 def simulate_ensemble(gyro: "str | GyroSpec | Mapping", profile_dps: np.ndarray,
                       n_realisations: int, accel_ms2: float = 0.0,
-                      fs_hz: float = DEFAULT_FS_HZ, sources: ErrorSources = ErrorSources(),
-                      seed: int = 0, chunk_size: int = DEFAULT_CHUNK,
-                      conventions: Conventions = Conventions(),
-                      minor_steps: int = DEFAULT_MINOR_STEPS, order: int | None = None,
-                      coning: bool = True,
-                      reduce: Callable[[ErrorRun], "np.ndarray | tuple"] | None = None):
+                      sources: ErrorSources = ErrorSources(),
+                      options: SimOptions = SimOptions(), chunk_size: int = DEFAULT_CHUNK,
+                      reduce: Callable[[ErrorRun], "np.ndarray | tuple"] | None = None,
+                      final_only: bool = False):
     """experiment.simulate on n_realisations noise realisations of one rate profile.
+
+    Each chunk is experiment.simulate of the profile repeated ``stop - start`` times with the
+    chunk's generator (chunk_seeds), step for step (the same gyro output, the same integration
+    of it; tests/test_statistics.py checks the two equal bit for bit), except that the clean
+    attitude, the same for every realisation, is integrated once for the whole ensemble instead
+    of once per realisation and chunk.
 
     Parameters
     ----------
     gyro : str, GyroSpec or mapping
     profile_dps : ndarray, shape (..., n_samples, 3)
         True body rates, deg/s; the same for every realisation (broadcast, not copied).
+        n_samples must be a whole number of attitude updates (options.minor_steps).
     n_realisations : int >= 1
-    accel_ms2, fs_hz, sources, conventions, minor_steps, order, coning
+    accel_ms2 : float or ndarray broadcastable to (..., n_samples)
         As in experiment.simulate.
-    seed : int >= 0
-        Root seed; see chunk_seeds.
+    sources : ErrorSources
+    options : SimOptions
+        Sample rate, integrator, conventions; options.seed is the root seed of chunk_seeds.
     chunk_size : int >= 1
         Realisations simulated together (bounds memory).
     reduce : callable, optional
         Applied to each chunk's ErrorRun (batch shape (m, ...)); must return an ndarray or a
         tuple of ndarrays with leading axis m. The results are concatenated along that axis.
+    final_only : bool
+        Keep only the attitude at the end of the run: t_s, clean_deg, disturbed_deg and
+        error_deg have one time (n_times = 1), and the Euler angles of the other updates are
+        not computed (the same final values).
 
     Returns
     -------
@@ -149,66 +159,74 @@ def simulate_ensemble(gyro: "str | GyroSpec | Mapping", profile_dps: np.ndarray,
     the concatenated output of ``reduce``.
     """
     spec = resolve_gyro(gyro)
+    options = _check_options(options)
     prof = np.asarray(profile_dps, dtype=float)
     if prof.ndim < 2 or prof.shape[-1] != 3:
         raise ValueError(f"profile_dps: must have shape (..., n_samples, 3), got {prof.shape}")
-    chunks = chunk_seeds(seed, n_realisations, chunk_size)
+    if not np.all(np.isfinite(prof)):
+        raise ValueError("profile_dps: must be finite")
+    options.check_length(prof.shape[-2], "profile_dps")
+    chunks = chunk_seeds(options.seed, n_realisations, chunk_size)
     n = chunks[-1][1]
-    kw = dict(fs_hz=fs_hz, sources=sources, conventions=conventions, minor_steps=minor_steps,
-              order=order, coning=coning)
-    parts, first, dist, err = [], None, None, None
+    steps, order, coning = options.minor_steps, options.taylor_order, options.coning
+    dt = 1.0 / options.fs_hz
+    # the clean attitude: experiment.simulate's, of one copy of the profile
+    keep = slice(-1, None) if final_only else slice(None)
+    q_clean = attitude.integrate(prof * DEG * dt, steps, order, coning)
+    clean = attitude.quat_to_euler(q_clean[..., keep, :]) * RAD
+    t = (np.arange(q_clean.shape[-2]) * steps * dt)[keep]
+    settings = dict(gyro=spec.name, sources=sources, options=options, seed=options.seed,
+                    spec=spec, n_realisations=n, chunk_size=int(chunk_size))
+    parts, dist, err, out = [], None, None, None
     for start, stop, ss in chunks:
         batch = np.broadcast_to(prof, (stop - start,) + prof.shape)
-        run = experiment.simulate(spec, batch, accel_ms2, seed=np.random.default_rng(ss), **kw)
+        measured = measure(spec, batch * DEG, accel_ms2, options.fs_hz, sources,
+                           options.conventions, np.random.default_rng(ss))
+        q_dist = attitude.integrate(measured * dt, steps, order, coning)
+        d = attitude.quat_to_euler(q_dist[..., keep, :]) * RAD
+        e = attitude.wrap_deg(clean - d)
         if reduce is not None:
+            run = ErrorRun(t, np.broadcast_to(clean, d.shape), d, e, None, settings)
             out = reduce(run)
             parts.append(out if isinstance(out, tuple) else (out,))
             continue
-        if first is None:
-            first = run
-            dist = np.empty((n,) + run.error_deg.shape[1:])
+        if dist is None:
+            dist = np.empty((n,) + d.shape[1:])
             err = np.empty_like(dist)
-        dist[start:stop] = run.disturbed_deg
-        err[start:stop] = run.error_deg
+        dist[start:stop] = d
+        err[start:stop] = e
     if reduce is not None:
         cat = tuple(np.concatenate(p, axis=0) for p in zip(*parts))
         return cat if isinstance(out, tuple) else cat[0]
-    settings = dict(first.settings, spec=spec, seed=int(seed), n_realisations=n,
-                    chunk_size=int(chunk_size))
-    clean = np.broadcast_to(first.clean_deg[0], dist.shape)
-    return ErrorRun(first.t_s, clean, dist, err, None, settings)
+    return ErrorRun(t, np.broadcast_to(clean, dist.shape), dist, err, None, settings)
 
 
 def noise_ensemble(gyro: "str | GyroSpec | Mapping", n_realisations: int = 1000,
-                   duration_s: float = 10.0, fs_hz: float = DEFAULT_FS_HZ,
-                   rate_dps: "float | Sequence[float]" = 0.0, accel_ms2: float = 0.0,
-                   seed: int = 0, chunk_size: int = DEFAULT_CHUNK,
-                   conventions: Conventions = Conventions(),
-                   minor_steps: int = DEFAULT_MINOR_STEPS, order: int | None = None,
-                   coning: bool = True) -> ErrorRun:
+                   duration_s: float = 10.0, rate_dps: "float | Sequence[float]" = 0.0,
+                   options: SimOptions = SimOptions(),
+                   chunk_size: int = DEFAULT_CHUNK) -> ErrorRun:
     """n_realisations noise-only runs (ErrorSources.only("noise")) at a constant rate.
 
     Parameters
     ----------
     gyro : str, GyroSpec or mapping
     n_realisations : int >= 1
-    duration_s, fs_hz : float
+    duration_s : float > 0
+        A whole number of attitude updates at options.fs_hz.
     rate_dps : float or array_like, shape (3,)
         Constant true rate (a scalar is on the roll axis), deg/s.
-    accel_ms2 : float
-        Irrelevant with the acceleration term off; kept for symmetry with simulate.
-    seed, chunk_size
-        See chunk_seeds. The keyword arguments of experiment.run_options (conventions,
-        minor_steps, order, coning, seed) can be passed as ``**opts``.
+    options : SimOptions
+    chunk_size : int >= 1
+        See chunk_seeds.
 
     Returns
     -------
     ErrorRun, batch shape (n_realisations,): error_deg of shape (n_realisations, n_updates + 1, 3).
     """
-    profile = experiment.constant_profile(rate_dps, duration_s, fs_hz)
-    return simulate_ensemble(gyro, profile, n_realisations, accel_ms2, fs_hz,
-                             ErrorSources.only("noise"), seed, chunk_size, conventions,
-                             minor_steps, order, coning)
+    options = _check_options(options)
+    profile = experiment.constant_profile(rate_dps, duration_s, options.fs_hz)
+    return simulate_ensemble(gyro, profile, n_realisations, 0.0, ErrorSources.only("noise"),
+                             options, chunk_size)
 
 
 @dataclass(frozen=True)
@@ -234,10 +252,6 @@ class Envelope:
     n_realisations: int
 
 
-def _spec_of(run: ErrorRun) -> GyroSpec:
-    return run.settings.get("spec") or resolve_gyro(run.settings["gyro"])
-
-
 def envelope(run: ErrorRun, channel: int = 0) -> Envelope:
     """Mean and std over realisations of one channel, with the closed-form std (S1).
 
@@ -253,7 +267,7 @@ def envelope(run: ErrorRun, channel: int = 0) -> Envelope:
     -------
     Envelope
     """
-    if channel not in (0, 1, 2) or isinstance(channel, bool):
+    if isinstance(channel, bool) or channel not in (0, 1, 2):
         raise ValueError(f"channel: must be 0, 1 or 2 (roll, pitch, yaw), got {channel!r}")
     e = np.asarray(run.error_deg)
     if e.ndim != 3 or e.shape[0] < 2:
@@ -261,9 +275,10 @@ def envelope(run: ErrorRun, channel: int = 0) -> Envelope:
                          f"(n_realisations, n_times, 3); got {e.shape}")
     x = e[..., channel]
     s = run.settings
-    src = s["sources"]
-    closed = closed_form.noise_angle_std_deg(_spec_of(run), run.t_s, s["fs_hz"],
-                                             s["conventions"], scale_factor=src.scale_factor)
+    src, opts = s["sources"], s["options"]
+    spec = s.get("spec") or resolve_gyro(s["gyro"])
+    closed = closed_form.noise_angle_std_deg(spec, run.t_s, opts.fs_hz, opts.conventions,
+                                             scale_factor=src.scale_factor)
     if not src.noise:
         closed = np.zeros_like(closed)
     return Envelope(s["gyro"], int(channel), np.asarray(run.t_s), x.mean(axis=0),
@@ -271,27 +286,60 @@ def envelope(run: ErrorRun, channel: int = 0) -> Envelope:
 
 
 def std_ratio_interval(n: int, level: float = DEFAULT_LEVEL) -> tuple[float, float]:
-    """Central interval of S / s for the sample std of n normal values, ddof = 1 (S2)."""
-    n = _check_count("n", n, 2)
-    a = 1.0 - _check_level(level)
+    """Central interval of S / s for the sample std of n normal values, ddof = 1 (S2).
+
+    Parameters
+    ----------
+    n : int >= 2
+    level : float in (0, 1)
+
+    Returns
+    -------
+    (lo, hi) : tuple of float
+    """
+    n = check_count("n", n, 2)
+    a = 1.0 - check_open_unit("level", level)
     d = n - 1
-    return (float(np.sqrt(stats.chi2.ppf(a / 2, d) / d)),
-            float(np.sqrt(stats.chi2.ppf(1 - a / 2, d) / d)))
+    # chi2.ppf(p, d) = chdtri(d, 1 - p), the inverse of the chi^2 survival function
+    return (float(np.sqrt(special.chdtri(d, 1 - a / 2) / d)),
+            float(np.sqrt(special.chdtri(d, a / 2) / d)))
 
 
-def _index_of(t_s: np.ndarray, t: float) -> int:
-    t_s = np.asarray(t_s)
-    if not (np.isfinite(t) and 0 < t <= t_s[-1] * (1 + 1e-12)):
-        raise ValueError(f"times_s: {t!r} is outside (0, {t_s[-1]:g}] s")
-    i = int(np.argmin(np.abs(t_s - t)))
-    if abs(t_s[i] - t) > 1e-9 * max(1.0, t):
-        step = t_s[1] - t_s[0] if t_s.size > 1 else float("nan")
-        raise ValueError(f"times_s: {t!r} is not an attitude update time (every {step:g} s)")
-    return i
+@dataclass(frozen=True)
+class ClosedFormCheck:
+    """The ensemble against the closed form at one time, (S1)-(S3).
+
+    Attributes
+    ----------
+    t_s : float
+    std_deg, closed_form_deg : float
+        Sample std over realisations and the closed-form std (S1).
+    ratio : float
+        std_deg / closed_form_deg (inf when the closed form is 0).
+    ratio_lo, ratio_hi : float
+        Interval (S2) of the ratio for n realisations.
+    std_consistent : bool
+        ratio inside [ratio_lo, ratio_hi].
+    mean_deg, mean_bound_deg : float
+        Sample mean and its bound (S3) from the closed-form std.
+    mean_consistent : bool
+        |mean_deg| <= mean_bound_deg.
+    """
+
+    t_s: float
+    std_deg: float
+    closed_form_deg: float
+    ratio: float
+    ratio_lo: float
+    ratio_hi: float
+    std_consistent: bool
+    mean_deg: float
+    mean_bound_deg: float
+    mean_consistent: bool
 
 
 def compare_closed_form(env: Envelope, times_s: Sequence[float] = DEFAULT_TIMES_S,
-                        level: float = DEFAULT_LEVEL) -> list[dict]:
+                        level: float = DEFAULT_LEVEL) -> tuple[ClosedFormCheck, ...]:
     """Empirical vs closed-form std at given times, with the intervals (S2) and (S3).
 
     Parameters
@@ -303,29 +351,52 @@ def compare_closed_form(env: Envelope, times_s: Sequence[float] = DEFAULT_TIMES_
 
     Returns
     -------
-    list of dict, one per time, with keys t_s, std_deg, closed_form_deg, ratio (empirical /
-    closed form), ratio_lo, ratio_hi (S2), std_consistent (ratio inside them), mean_deg,
-    mean_bound_deg (S3, from the closed-form std), mean_consistent.
+    tuple of ClosedFormCheck, one per time.
     """
     lo, hi = std_ratio_interval(env.n_realisations, level)
-    z = float(stats.norm.ppf(0.5 + level / 2))
+    z = float(special.ndtri(0.5 + level / 2))
     out = []
     for t in times_s:
-        i = _index_of(env.t_s, float(t))
+        i = grid_index(env.t_s, check_positive("times_s", t), "times_s", "attitude update time")
         c = float(env.closed_form_std_deg[i])
         s = float(env.std_deg[i])
         r = s / c if c > 0 else float("inf")
         m = float(env.mean_deg[i])
-        mb = z * c / np.sqrt(env.n_realisations)
-        out.append(dict(t_s=float(env.t_s[i]), std_deg=s, closed_form_deg=c, ratio=r,
-                        ratio_lo=lo, ratio_hi=hi, std_consistent=bool(lo <= r <= hi),
-                        mean_deg=m, mean_bound_deg=float(mb),
-                        mean_consistent=bool(abs(m) <= mb)))
-    return out
+        mb = float(z * c / np.sqrt(env.n_realisations))
+        out.append(ClosedFormCheck(float(env.t_s[i]), s, c, r, lo, hi, bool(lo <= r <= hi), m,
+                                   mb, bool(abs(m) <= mb)))
+    return tuple(out)
+
+
+@dataclass(frozen=True)
+class Exceedance:
+    """How many values exceed k sigma, against the normal law (S4).
+
+    Attributes
+    ----------
+    k : float
+    n, count : int
+        Values, and values with |v| > k sigma.
+    fraction, expected : float
+        count / n, and the normal law's 2 (1 - Phi(k)).
+    fraction_lo, fraction_hi : float
+        Clopper-Pearson interval of the fraction at the level asked for.
+    consistent : bool
+        expected inside [fraction_lo, fraction_hi].
+    """
+
+    k: float
+    n: int
+    count: int
+    fraction: float
+    expected: float
+    fraction_lo: float
+    fraction_hi: float
+    consistent: bool
 
 
 def exceedance(values_deg: np.ndarray, sigma_deg: float, k: float = 3.0,
-               level: float = DEFAULT_LEVEL) -> dict:
+               level: float = DEFAULT_LEVEL) -> Exceedance:
     """How many |values| exceed k sigma, against the normal law (S4).
 
     Parameters
@@ -335,26 +406,24 @@ def exceedance(values_deg: np.ndarray, sigma_deg: float, k: float = 3.0,
     sigma_deg : float > 0
         The closed-form std.
     k : float > 0
+    level : float in (0, 1)
 
     Returns
     -------
-    dict with keys k, n, count, fraction, expected (2 (1 - Phi(k))), fraction_lo, fraction_hi
-    (Clopper-Pearson interval of the fraction), consistent (expected inside it).
+    Exceedance
     """
     v = np.asarray(values_deg, dtype=float).ravel()
     if v.size == 0 or not np.all(np.isfinite(v)):
         raise ValueError("values_deg: must be a non-empty finite array")
-    if not (np.isfinite(sigma_deg) and sigma_deg > 0):
-        raise ValueError(f"sigma_deg: must be > 0, got {sigma_deg!r}")
-    if not (np.isfinite(k) and k > 0):
-        raise ValueError(f"k: must be > 0, got {k!r}")
-    a = 1.0 - _check_level(level)
+    sigma_deg = check_positive("sigma_deg", sigma_deg)
+    k = check_positive("k", k)
+    a = 1.0 - check_open_unit("level", level)
     n, c = v.size, int(np.count_nonzero(np.abs(v) > k * sigma_deg))
-    lo = 0.0 if c == 0 else float(stats.beta.ppf(a / 2, c, n - c + 1))
-    hi = 1.0 if c == n else float(stats.beta.ppf(1 - a / 2, c + 1, n - c))
-    p = float(2 * stats.norm.sf(k))
-    return dict(k=float(k), n=n, count=c, fraction=c / n, expected=p, fraction_lo=lo,
-                fraction_hi=hi, consistent=bool(lo <= p <= hi))
+    # beta.ppf(q, a, b) = betaincinv(a, b, q)
+    lo = 0.0 if c == 0 else float(special.betaincinv(c, n - c + 1, a / 2))
+    hi = 1.0 if c == n else float(special.betaincinv(c + 1, n - c, 1 - a / 2))
+    p = float(2 * special.ndtr(-k))
+    return Exceedance(k, n, c, c / n, p, lo, hi, bool(lo <= p <= hi))
 
 
 @dataclass(frozen=True)
@@ -363,242 +432,86 @@ class NoiseStudy:
 
     Attributes
     ----------
+    gyro : str
     envelope : Envelope
-    comparison : list of dict
+    checks : tuple of ClosedFormCheck
         compare_closed_form at the study's times.
-    exceedance : dict
+    exceedance : Exceedance
         At the last time, k = n_sigma_exceed.
     sample_deg : ndarray, shape (n_show, n_times)
         The first n_show realisations of the channel.
     final_deg : ndarray, shape (n_realisations,)
         The channel at the last time, every realisation.
-    settings : dict
+    duration_s, rate_dps, level : float
+        The conditions of the run: its length, the constant roll-axis rate, the intervals' level.
+    chunk_size : int
+    options : SimOptions
+        With the seed this gyro's ensemble used.
     """
 
+    gyro: str
     envelope: Envelope
-    comparison: list
-    exceedance: dict
+    checks: tuple
+    exceedance: Exceedance
     sample_deg: np.ndarray
     final_deg: np.ndarray
-    settings: dict = field(default_factory=dict)
+    duration_s: float
+    rate_dps: float
+    level: float
+    chunk_size: int
+    options: SimOptions
+
+    @property
+    def last(self) -> ClosedFormCheck:
+        """The check at the last (largest) comparison time."""
+        return max(self.checks, key=lambda c: c.t_s)
 
 
 def noise_study(gyro: "str | GyroSpec | Mapping", n_realisations: int = 1000,
-                duration_s: float = 10.0, fs_hz: float = DEFAULT_FS_HZ,
-                rate_dps: float = 0.0, channel: int = 0,
+                duration_s: float = 10.0, rate_dps: float = 0.0, channel: int = 0,
                 times_s: Sequence[float] = DEFAULT_TIMES_S, level: float = DEFAULT_LEVEL,
-                n_sigma_exceed: float = 3.0, n_show: int = 5, seed: int = 0,
-                chunk_size: int = DEFAULT_CHUNK, conventions: Conventions = Conventions(),
-                minor_steps: int = DEFAULT_MINOR_STEPS, order: int | None = None,
-                coning: bool = True) -> NoiseStudy:
+                n_sigma_exceed: float = 3.0, n_show: int = 5,
+                options: SimOptions = SimOptions(),
+                chunk_size: int = DEFAULT_CHUNK) -> NoiseStudy:
     """noise_ensemble, envelope, compare_closed_form and exceedance for one gyro.
 
     The full ensemble (n_realisations x n_times x 3 per array) is dropped on return; only the
-    envelope, n_show realisations and the final values are kept.
+    envelope, n_show realisations and the final values are kept. The exceedance is counted at
+    the end of the run, against the closed-form std there.
+
+    Returns
+    -------
+    NoiseStudy
     """
-    n_show = _check_count("n_show", n_show, 0)
-    run = noise_ensemble(gyro, n_realisations, duration_s, fs_hz, rate_dps, 0.0, seed,
-                         chunk_size, conventions, minor_steps, order, coning)
+    n_show = check_count("n_show", n_show, 0)
+    run = noise_ensemble(gyro, n_realisations, duration_s, rate_dps, options, chunk_size)
     env = envelope(run, channel)
-    comp = compare_closed_form(env, times_s, level)
+    checks = compare_closed_form(env, times_s, level)
     final = np.array(run.error_deg[:, -1, channel])
     exc = exceedance(final, float(env.closed_form_std_deg[-1]), n_sigma_exceed, level)
     sample = np.array(run.error_deg[:n_show, :, channel])
-    settings = {k: v for k, v in run.settings.items()}
-    settings.update(duration_s=duration_s, rate_dps=rate_dps, level=level)
-    return NoiseStudy(env, comp, exc, sample, final, settings)
+    return NoiseStudy(env.gyro, env, checks, exc, sample, final, float(duration_s),
+                      float(rate_dps), float(level), int(chunk_size), options)
 
 
-def noise_studies(gyros: Sequence, seed: int = 0, **kwargs) -> dict[str, NoiseStudy]:
-    """noise_study for each gyro, gyro i seeded with seed + i, keyed by the gyro's name.
+def noise_studies(gyros: Sequence, options: SimOptions = SimOptions(),
+                  **kwargs) -> dict[str, NoiseStudy]:
+    """noise_study for each gyro, gyro i seeded with options.seed + i, keyed by the gyro's name.
 
     Distinct seeds make the gyros' checks independent: with one seed every gyro would see the
     same standard-normal draws, scaled, and the same ratios to the closed form.
-    """
-    seed = _check_count("seed", seed, 0)
-    out = {}
-    for i, g in enumerate(gyros):
-        spec = resolve_gyro(g)
-        out[spec.name] = noise_study(spec, seed=seed + i, **kwargs)
-    return out
-
-
-# --------------------------------------------------------------------------- results and text
-
-def _tag(t: float) -> str:
-    return f"{t:g}s"
-
-
-def _untag(tag: str) -> str:
-    return tag[:-1] + " s"
-
-
-def noise_rows(studies: Mapping[str, NoiseStudy], prefix: str = "noise_statistics") -> list[dict]:
-    """Rows (quantity, value, unit) for results/noise_statistics.csv.
-
-    Per gyro g: std_<t>s, std_<t>s_closed_form, ratio_<t>s at each comparison time, ratio (the
-    last time's ratio, the headline), mean_<T>s and mean_<T>s_bound (S3), exceed_<k>sigma_count
-    and _fraction at the last time T. Once: n_realisations, ratio_lo / ratio_hi (S2), level,
-    exceed_<k>sigma_expected (S4).
-    """
-    rows: list[dict] = []
-    first = None
-    for name, st in studies.items():
-        p = f"{prefix}.{name.lower()}"
-        for c in st.comparison:
-            t = _tag(c["t_s"])
-            rows += [dict(quantity=f"{p}.std_{t}", value=c["std_deg"], unit="deg"),
-                     dict(quantity=f"{p}.std_{t}_closed_form", value=c["closed_form_deg"],
-                          unit="deg"),
-                     dict(quantity=f"{p}.ratio_{t}", value=c["ratio"], unit="1")]
-        last = st.comparison[-1]
-        t = _tag(last["t_s"])
-        k = f"{st.exceedance['k']:g}sigma"
-        rows += [dict(quantity=f"{p}.ratio", value=last["ratio"], unit="1"),
-                 dict(quantity=f"{p}.mean_{t}", value=last["mean_deg"], unit="deg"),
-                 dict(quantity=f"{p}.mean_{t}_bound", value=last["mean_bound_deg"], unit="deg"),
-                 dict(quantity=f"{p}.exceed_{k}_count", value=st.exceedance["count"],
-                      unit="realisations"),
-                 dict(quantity=f"{p}.exceed_{k}_fraction", value=float(st.exceedance["fraction"]),
-                      unit="1")]
-        first = first or st
-    if first is not None:
-        k = f"{first.exceedance['k']:g}sigma"
-        rows += [dict(quantity=f"{prefix}.n_realisations", value=first.envelope.n_realisations,
-                      unit="realisations"),
-                 dict(quantity=f"{prefix}.level", value=float(first.settings["level"]), unit="1"),
-                 dict(quantity=f"{prefix}.ratio_lo", value=first.comparison[0]["ratio_lo"],
-                      unit="1"),
-                 dict(quantity=f"{prefix}.ratio_hi", value=first.comparison[0]["ratio_hi"],
-                      unit="1"),
-                 dict(quantity=f"{prefix}.exceed_{k}_expected",
-                      value=float(first.exceedance["expected"]), unit="1")]
-    return rows
-
-
-def noise_markdown(rows: Sequence[Mapping], gyros: Sequence[str],
-                   prefix: str = "noise_statistics") -> str:
-    """The "what we see" text, computed from noise_rows (the numbers in the CSV).
 
     Parameters
     ----------
-    rows : sequence of dict
-        As from noise_rows.
-    gyros : sequence of str
-        Gyro names in display order (keys of the studies).
+    gyros : sequence of str, GyroSpec or mapping
+    options : SimOptions
+    **kwargs
+        The other parameters of noise_study.
     """
-    v = {r["quantity"]: float(r["value"]) for r in rows}
-    n = int(v[f"{prefix}.n_realisations"])
-    lo, hi = v[f"{prefix}.ratio_lo"], v[f"{prefix}.ratio_hi"]
-    lev = v[f"{prefix}.level"]
-    exp_key = next(q for q in v if q.startswith(f"{prefix}.exceed_") and q.endswith("_expected"))
-    k = exp_key[len(f"{prefix}.exceed_"):-len("_expected")]
-    times = sorted({q.split(".std_")[1][:-len("_closed_form")] for q in v
-                    if ".std_" in q and q.endswith("_closed_form")},
-                   key=lambda s: float(s[:-1]))
-    last = times[-1]
-    lines = [f"With {n} realisations the sample std of a normal error lies within "
-             f"[{lo:.3f}, {hi:.3f}] x its true value at the {lev:.0%} level (chi distribution "
-             f"with {n - 1} degrees of freedom)."]
-    n_out, n_tot = 0, 0
-    for g in gyros:
-        p = f"{prefix}.{g.lower()}"
-        ratios = [v[f"{p}.ratio_{t}"] for t in times]
-        inside = [lo <= r <= hi for r in ratios]
-        n_out += inside.count(False)
-        n_tot += len(inside)
-        m, mb = v[f"{p}.mean_{last}"], v[f"{p}.mean_{last}_bound"]
-        cnt = int(v[f"{p}.exceed_{k}_count"])
-        frac = v[f"{p}.exceed_{k}_fraction"]
-        expected = v[exp_key]
-        lines.append(
-            f"- **{g}**: std at {_untag(last)} = {v[f'{p}.std_{last}']:.4g} deg against "
-            f"N sqrt(t) = {v[f'{p}.std_{last}_closed_form']:.4g} deg; ratio empirical / closed "
-            "form " + ", ".join(f"{r:.3f} at {_untag(t)}" for r, t in zip(ratios, times))
-            + (" (all inside the interval)" if all(inside) else
-               f" (**{inside.count(False)} outside the interval**)")
-            + f". Mean at {_untag(last)} = {m:.3g} deg, "
-            + ("within" if abs(m) <= mb else "**outside**")
-            + f" +-{mb:.3g} deg ({lev:.0%} bound for a zero-mean error). "
-            f"{cnt} of {n} realisations ({frac:.2%}) end beyond {k.replace('sigma', ' sigma')}, "
-            f"normal law: {expected:.2%} (about {expected * n:.1f}).")
-    std_last = {g: v[f"{prefix}.{g.lower()}.std_{last}"] for g in gyros}
-    if n_out == 0:
-        lines.append(f"The closed-form law sigma = N sqrt(t) holds for every gyro at every "
-                     f"checked time, to within the sampling error of {n} realisations.")
-    else:
-        lines.append(f"{n_out} of {n_tot} ratios fall outside the {lev:.0%} interval; with "
-                     f"{n_tot} checks about {n_tot * (1 - lev):.1f} are expected by chance.")
-    if {"MEMS", "FOG", "laser"} <= set(gyros):
-        mf = std_last["FOG"] / std_last["MEMS"]
-        ol = np.log10(min(std_last["MEMS"], std_last["FOG"]) / std_last["laser"])
-        lines.append(f"Across gyros the noise error at {_untag(last)} is FOG / MEMS = {mf:.3g} (Table 1's "
-                     f"FOG density exceeds the MEMS one, so the FOG is the noisier) and the laser "
-                     f"lies {ol:.2f} orders of magnitude below the smaller of the two; the paper "
-                     f"says MEMS and FOG are comparable and the laser 3 orders smaller.")
-    return "\n".join(lines)
-
-
-def plot_envelopes(studies: Mapping[str, NoiseStudy], n_sigma: Sequence[float] = (1.0, 3.0),
-                   title: str | None = None):
-    """One panel per gyro, plus a log-log panel of std vs time for all of them.
-
-    Each gyro panel: the +-n_sigma empirical envelopes around the empirical mean (shaded), the
-    closed-form +-n_sigma N sqrt(t) (dashed), the mean, and study.sample_deg drawn thin. Each on
-    its own scale (the gyros' noise errors differ by orders of magnitude); the last panel puts
-    them on one log-log scale, where sqrt(t) is a straight line of slope 1/2.
-    """
-    from .plotting import GYRO_COLOURS, OKABE_ITO, plt
-
-    names = list(studies)
-    ncol = 2
-    nrow = -(-(len(names) + 1) // ncol)
-    fig, axes = plt.subplots(nrow, ncol, figsize=(10, 3.3 * nrow), squeeze=False)
-    for ax in axes.flat[len(names) + 1:]:
-        ax.set_visible(False)
-    ns = sorted(n_sigma, reverse=True)
-    for ax, name in zip(axes.flat, names):
-        st = studies[name]
-        env = st.envelope
-        c = GYRO_COLOURS.get(name, OKABE_ITO["blue"])
-        t = env.t_s
-        for j, k in enumerate(ns):
-            ax.fill_between(t, env.mean_deg - k * env.std_deg, env.mean_deg + k * env.std_deg,
-                            color=c, alpha=0.15 + 0.2 * j, lw=0,
-                            label=f"empirical $\\pm{k:g}\\sigma$")
-        for i, row in enumerate(st.sample_deg):
-            ax.plot(t, row, color="0.35", lw=0.4, alpha=0.8,
-                    label=f"{len(st.sample_deg)} realisations" if i == 0 else None)
-        ax.plot(t, env.mean_deg, color=c, lw=1.4, label="empirical mean")
-        for j, k in enumerate(ns):
-            kk = " " if k == 1 else f" {k:g}\\,"
-            for sgn in (1, -1):
-                ax.plot(t, sgn * k * env.closed_form_std_deg, color="black", lw=1.0,
-                        ls="--" if j == 0 else ":",
-                        label=(f"closed form $\\pm{kk}N\\sqrt{{t}}$" if sgn == 1 else None))
-        ax.set_title(f"{name}: {env.n_realisations} realisations, noise only, "
-                     f"{CHANNEL_NAMES[env.channel]} error", loc="left")
-        ax.set_xlabel("time [s]")
-        ax.set_ylabel(f"{CHANNEL_NAMES[env.channel]} error [deg]")
-        ax.set_xlim(t[0], t[-1])
-        # head room above the widest envelope for the legend
-        span = max(ns[0] * float(np.max(env.closed_form_std_deg)),
-                   float(np.max(np.abs(st.sample_deg))) if st.sample_deg.size else 0.0)
-        ax.set_ylim(-1.15 * span, 2.0 * span)
-        ax.legend(loc="upper left", ncol=3, fontsize=7)
-    ax = axes.flat[len(names)]
-    for name in names:
-        env = studies[name].envelope
-        c = GYRO_COLOURS.get(name, OKABE_ITO["blue"])
-        m = env.t_s > 0
-        ax.loglog(env.t_s[m], env.std_deg[m], color=c, lw=1.6, label=f"{name} empirical std")
-        ax.loglog(env.t_s[m], env.closed_form_std_deg[m], color="black", lw=0.9, ls="--")
-    ax.plot([], [], color="black", lw=0.9, ls="--", label="closed form $N\\sqrt{t}$")
-    ax.set_title("std over realisations vs time (log-log: slope 1/2)", loc="left")
-    ax.set_xlabel("time [s]")
-    ax.set_ylabel("std of the error [deg]")
-    ax.legend(loc="lower right", fontsize=7)
-    if title:
-        fig.suptitle(title)
-    fig.tight_layout()
-    return fig
+    options = _check_options(options)
+    out = {}
+    for i, g in enumerate(gyros):
+        spec = resolve_gyro(g)
+        out[spec.name] = noise_study(spec, options=options.replace(seed=options.seed + i),
+                                     **kwargs)
+    return out
