@@ -86,6 +86,6 @@ def grid_index(grid, value: float, name: str = "t_s", what: str = "grid") -> int
     i = int(np.argmin(np.abs(g - value)))
     if abs(g[i] - value) > GRID_RTOL * max(1.0, abs(value)):
         step = f" (every {g[1] - g[0]:g})" if g.size > 1 else ""
-        raise ValueError(f"{name}: {value:g} is not a {what}{step}; the grid spans "
+        raise ValueError(f"{name}: {value:g} is not on the {what} grid{step}, which spans "
                          f"{g[0]:g} to {g[-1]:g}")
     return i
