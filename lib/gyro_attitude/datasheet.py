@@ -52,7 +52,6 @@ Every bad input raises ValueError naming the field and what was expected, e.g.
 
 from __future__ import annotations
 
-import json
 import math
 import re
 from dataclasses import dataclass
@@ -63,7 +62,7 @@ from typing import Mapping
 import numpy as np
 import pint
 
-from .sensors import FIELD_NAMES, OPTIONAL_FIELD_NAMES, GyroSpec
+from .sensors import FIELD_NAMES, OPTIONAL_FIELD_NAMES, GyroSpec, read_gyro_json
 
 __all__ = ["UREG", "DatasheetField", "DATASHEET_FIELDS", "NOISE_FIELDS", "parse_quantity",
            "is_datasheet", "spec_from_datasheet", "load_datasheet", "SHIPPED_DATASHEETS",
@@ -363,15 +362,7 @@ def load_datasheet(path: str | Path) -> GyroSpec:
         bad; the message names the file and the field.
     """
     path = Path(path)
-    try:
-        text = path.read_text()
-    except OSError as e:
-        raise ValueError(f"gyro file {str(path)!r}: cannot be read ({e.strerror})") from None
-    try:
-        d = json.loads(text)
-    except json.JSONDecodeError as e:
-        raise ValueError(f"gyro file {str(path)!r}: not valid JSON ({e.msg}, line {e.lineno})") \
-            from None
+    d = read_gyro_json(path)
     try:
         if not is_datasheet(d):
             raise ValueError("not a datasheet in printed units (no field among "

@@ -385,6 +385,20 @@ def get_gyro(name: str) -> GyroSpec:
     raise ValueError(f"gyro: unknown gyro {name!r}; allowed: {', '.join(table)}")
 
 
+def read_gyro_json(path: str | Path):
+    """The parsed content of a gyro JSON file (either format), or ValueError naming the file."""
+    path = Path(path)
+    try:
+        text = path.read_text()
+    except OSError as e:
+        raise ValueError(f"gyro file {str(path)!r}: cannot be read ({e.strerror})") from None
+    try:
+        return json.loads(text)
+    except json.JSONDecodeError as e:
+        raise ValueError(f"gyro file {str(path)!r}: not valid JSON ({e.msg}, line {e.lineno})") \
+            from None
+
+
 def load_spec(path: str | Path) -> GyroSpec:
     """A custom gyro from a JSON file, in either format.
 
@@ -399,15 +413,7 @@ def load_spec(path: str | Path) -> GyroSpec:
         message names the file.
     """
     path = Path(path)
-    try:
-        text = path.read_text()
-    except OSError as e:
-        raise ValueError(f"gyro file {str(path)!r}: cannot be read ({e.strerror})") from None
-    try:
-        d = json.loads(text)
-    except json.JSONDecodeError as e:
-        raise ValueError(f"gyro file {str(path)!r}: not valid JSON ({e.msg}, line {e.lineno})") \
-            from None
+    d = read_gyro_json(path)
     try:
         if _is_datasheet(d):
             from .datasheet import spec_from_datasheet
@@ -720,7 +726,8 @@ def _flicker(gen: np.random.Generator, corr_times_s: np.ndarray, sigmas_rps: np.
 __all__ = [
     "GyroSpec", "ErrorSources", "Conventions", "FIELD_NAMES", "OPTIONAL_FIELD_NAMES",
     "GYRO_NAMES", "TABLE1_CSV", "NOISE_CONVENTIONS", "SPAN_CONVENTIONS", "FLICKER_ADEV_FACTOR",
-    "load_table1", "get_gyro", "spec_from_dict", "load_spec", "resolve_gyro", "span_dps",
+    "load_table1", "get_gyro", "spec_from_dict", "read_gyro_json", "load_spec", "resolve_gyro",
+    "span_dps",
     "bias_rps", "scale_factor_error", "accel_sensitivity_rps_per_ms2", "noise_sigma_rps",
     "rate_random_walk_rps_per_rts", "bias_instability_rps", "gauss_markov_avar",
     "flicker_gm_terms", "flicker_adev_ripple", "measure",
