@@ -20,7 +20,11 @@ EXECUTED = $(patsubst notebooks/%,results/notebooks/%,$(1))
 # the error budget runs once per Table 1 gyro in `make figures`
 BUDGET_GYROS := MEMS FOG laser
 BUDGETS := $(if $(wildcard $(BUDGET_NOTEBOOK)),$(foreach g,$(BUDGET_GYROS),results/notebooks/budget-$(g).ipynb))
-ALL_EXECUTED := $(call EXECUTED,$(EXTRA_NOTEBOOKS)) $(BUDGETS) $(call EXECUTED,$(FIG_NOTEBOOKS) $(LATE_NOTEBOOKS))
+# and once for the example datasheets of today's gyros, side by side
+EXAMPLE_GYROS := $(sort $(wildcard lib/gyro_attitude/data/gyros/*.json))
+BUDGET_COMPARISON := $(if $(and $(EXAMPLE_GYROS),$(wildcard $(BUDGET_NOTEBOOK))),results/notebooks/budget-comparison.ipynb)
+# the slowest first, so that -j2 packs the queue well
+ALL_EXECUTED := $(BUDGET_COMPARISON) $(call EXECUTED,$(EXTRA_NOTEBOOKS)) $(BUDGETS) $(call EXECUTED,$(FIG_NOTEBOOKS) $(LATE_NOTEBOOKS))
 
 .PHONY: help env strip test figures bench speed budget clean
 help:  ## list the targets
@@ -65,15 +69,21 @@ results/notebooks/budget-%.ipynb: $(BUDGET_NOTEBOOK) $(LIB) scripts/run_notebook
 	@$(PY) scripts/run_notebook.py $< $@ --kernel $(KERNEL) -p gyro $* \
 	  -p figure_path ../figures/budget-$* -p results_path ../results/budget-$*.csv
 
-# make budget GYRO=path/to/gyro.json: figures/budget-<name>.png/.svg, results/budget-<name>.csv
-# and results/notebooks/budget-<name>.ipynb, <name> being the file's name without .json
-GYRO_NAME = $(basename $(notdir $(GYRO)))
-budget: $(STAMP)  ## error budget of your own gyro: make budget GYRO=path/to/gyro.json
-	@test -n "$(GYRO)" || { echo "usage: make budget GYRO=path/to/gyro.json" >&2; exit 2; }
-	@test -f "$(GYRO)" || { echo "budget: no such file: $(GYRO)" >&2; exit 2; }
-	@$(PY) scripts/run_notebook.py $(BUDGET_NOTEBOOK) results/notebooks/budget-$(GYRO_NAME).ipynb \
-	  --kernel $(KERNEL) -p gyro $(abspath $(GYRO)) \
-	  -p figure_path ../figures/budget-$(GYRO_NAME) -p results_path ../results/budget-$(GYRO_NAME).csv
+results/notebooks/budget-comparison.ipynb: $(BUDGET_NOTEBOOK) $(LIB) scripts/budget.py scripts/run_notebook.py $(STAMP) | strip
+	@$(PY) scripts/budget.py --kernel $(KERNEL) $(EXAMPLE_GYROS)
+
+# make budget GYRO=a.json[,b.json,...]: figures/budget-<name>.png/.svg and results/budget-<name>.csv
+# for each gyro, <name> the file's name without .json; with several also one comparison,
+# figures/budget-comparison.png/.svg and results/budget-comparison.csv (BUDGET_NAME=...), and
+# results/notebooks/budget-<name or comparison>.ipynb. GYRO="my gyro.json" works: GYRO reaches
+# scripts/budget.py through the environment, never split by make or the shell. BUDGET_DIR=dir
+# writes under dir instead of the repository; BUDGET_PARAMS="-p rate_dps 50" sets notebook parameters.
+BUDGET_DIR ?= .
+BUDGET_NAME ?= comparison
+BUDGET_PARAMS ?=
+budget: $(STAMP)  ## error budgets of your gyros, side by side: make budget GYRO=a.json[,b.json]
+	@$(PY) scripts/budget.py --out "$(BUDGET_DIR)" --name "$(BUDGET_NAME)" --kernel $(KERNEL) \
+	  $(BUDGET_PARAMS) -- "$$GYRO"
 
 clean:  ## remove what make generates (figures, results, executed notebooks); keeps .venv
 	rm -rf results/notebooks figures/*.png figures/*.svg results/*.csv results/*.md

@@ -1,33 +1,62 @@
-"""Tests of gyro_attitude.allan: the noise model of Eq. 1 read back by Allan deviation.
+"""Tests of gyro_attitude.allan: the gyro model at rest read back by Allan deviation.
 
-The statistics behind the tolerances: for white rate noise the overlapping ADEV at tau has
-Greenhall's equivalent degrees of freedom edf(tau) (allantools.edf_greenhall; about 1.5 T / tau,
-Lesage & Audoin), and ln ADEV has standard deviation 1/sqrt(2 edf). A 200 s record at 100 Hz has
-edf(1 s) = 298, so ADEV(1 s) scatters by 4.1 % (1 sigma); a Monte Carlo of 400 such records gave
-4.2 %. The read-back N and the slope are linear combinations sum c_i ln ADEV_i; Minkowski's
-inequality bounds their std by sum |c_i| / sqrt(2 edf_i) whatever the correlation between the
-averaging times (allan.readback_sigma_bound, allan.slope_sigma_bound: 2.3 % and 0.028 here; the
-Monte Carlo gave 1.5 % and 0.015).
+The statistics behind the tolerances: the overlapping ADEV at tau has Greenhall's equivalent
+degrees of freedom nu(tau) (allantools.edf_greenhall; about 1.5 T / tau for white rate noise,
+Lesage & Audoin), and under the chi-square model ln of the estimated Allan variance has mean
+offset psi(nu/2) - ln(nu/2) and standard deviation sqrt(psi'(nu/2)). A read-back coefficient is
+to first order a linear combination of the correlated ln AVAR_i; Minkowski's inequality bounds
+its std by sum |a_i| sd_i whatever the correlation (TermFit.rel_sigma_bound), and the tolerance
+is three times that. A 200 s record at 100 Hz has edf(1 s) = 298; the white-noise read-back
+over 0.1-10 s then has a std bound of 2.3 % (a Monte Carlo of 400 such records gave 1.5 %).
 """
 
+import dataclasses
 import math
+import re
 
 import numpy as np
 import pytest
 from numpy.testing import assert_allclose
 
 from gyro_attitude import allan
-from gyro_attitude.sensors import Conventions, ErrorSources, get_gyro
+from gyro_attitude.experiment import SimOptions
+from gyro_attitude.report import allan as report_allan
+from gyro_attitude.sensors import Conventions, ErrorSources, get_gyro, resolve_gyro
 
 DURATION_S = 200.0
 FS_HZ = 100.0
 GYROS = ("MEMS", "FOG", "laser")
 SEEDS = {"MEMS": 11, "FOG": 12, "laser": 13}
+OPTS = SimOptions(fs_hz=FS_HZ)
+SHIPPED = ("consumer_mems", "tactical_fog", "navigation_rlg")
+# A gyro whose three terms all show within a short record: white noise meets the floor near 3 s
+# (N / sqrt(3 s) = 0.664 B_f), the floor flat over 0.1-10 s, the +1/2 line above it from ~30 s.
+_N = 0.01
+_BF = _N / math.sqrt(3.0) / allan.BIAS_INSTABILITY_FACTOR
+_K = allan.BIAS_INSTABILITY_FACTOR * _BF / math.sqrt(10.0)
+THREE_TERMS = dataclasses.replace(get_gyro("FOG"), name="three terms",
+                                  noise_density_dps_per_rtHz=_N, bias_instability_dps=_BF,
+                                  rate_random_walk_dps_per_rts=_K)
+FAST_FLICKER = Conventions(flicker_tau_range_s=(0.1, 10.0))
+# a zero printed with a sign: "-0", "-0.0", "-0.00" (not "-0.5")
+NEGATIVE_ZERO = re.compile(r"-0(\.0+)?(?![0-9.e])")
 
 
 @pytest.fixture(scope="module")
 def checks():
-    return {g: allan.check_gyro(g, DURATION_S, FS_HZ, seed=SEEDS[g]) for g in GYROS}
+    return {g: allan.check_gyro(g, DURATION_S, OPTS.replace(seed=SEEDS[g])) for g in GYROS}
+
+
+@pytest.fixture(scope="module")
+def three_terms():
+    return allan.check_gyro(THREE_TERMS, options=SimOptions(fs_hz=20.0, seed=7,
+                                                            conventions=FAST_FLICKER))
+
+
+@pytest.fixture(scope="module")
+def shipped():
+    return {g: allan.check_gyro(g, options=SimOptions(seed=40 + i), bias_check=False)
+            for i, g in enumerate(SHIPPED)}
 
 
 # --------------------------------------------------------------------------- the read-back
@@ -35,61 +64,173 @@ def checks():
 @pytest.mark.parametrize("gyro", GYROS)
 def test_readback_returns_table1_density(checks, gyro):
     c = checks[gyro]
-    assert c.expected_dps_per_rtHz == get_gyro(gyro).noise_density_dps_per_rtHz
-    # Tolerance: the 99.73 % (3-sigma) chi-square interval of ADEV(1 s) for this record, from
-    # allantools with Greenhall's edf (= 298 at m = 100, N = 20,001 phase points): +13.8 %.
-    tol = allan.readback_tolerance(c.curve, 1.0)
-    assert c.edf_1s == pytest.approx(298, abs=1)
-    assert 0.12 < tol < 0.15
-    assert abs(c.rel_error) <= tol
-    # The fit over 0.1-10 s is more precise than ADEV(1 s) alone: 3 x its std bound (7 %).
-    assert c.rel_sigma_bound < 1 / math.sqrt(2 * c.edf_1s)
-    assert abs(c.rel_error) <= 3 * c.rel_sigma_bound
+    r = c.terms["angle_random_walk"]
+    assert list(c.terms) == ["angle_random_walk"]       # Table 1: white noise only
+    assert r.expected == get_gyro(gyro).noise_density_dps_per_rtHz
+    assert c.edf_1s == pytest.approx(298, abs=1)          # Greenhall, m = 100, N = 20,001
+    # the fit over 0.1-10 s is more precise than ADEV(1 s) alone: its std bound is below
+    # 1/sqrt(2 edf(1 s)) = 4.1 %
+    assert r.rel_sigma_bound < 1 / math.sqrt(2 * c.edf_1s)
+    assert r.tolerance == 3 * r.rel_sigma_bound
+    assert abs(r.rel_error) <= r.tolerance
     assert c.within_tolerance
 
 
 @pytest.mark.parametrize("gyro", GYROS)
 def test_slope_is_minus_one_half(checks, gyro):
     c = checks[gyro]
-    # 3 x the Minkowski bound on the slope's std over 0.1-10 s (0.028): |slope + 1/2| <= 0.085
+    # the model's own slope over the window is exactly -1/2 (white noise alone)
+    assert c.slope_expected == pytest.approx(-0.5, abs=1e-12)
+    # 3 x the Minkowski bound on the slope's std over 0.1-10 s (0.028)
     assert c.slope_sigma_bound == pytest.approx(0.0284, abs=0.001)
-    assert abs(c.slope + 0.5) <= 3 * c.slope_sigma_bound
+    assert abs(c.slope - c.slope_expected) <= 3 * c.slope_sigma_bound
 
 
-def test_adev_follows_white_noise_line_at_every_tau(checks):
+def test_adev_follows_the_model_at_every_tau(checks):
     # each point within 4 sigma of N / sqrt(tau) (34 correlated points; 4 sigma keeps the
     # family-wise false alarm rate below 34 x 6e-5 = 0.2 %)
     c = checks["FOG"]
-    cv = c.curve
-    line = c.expected_dps_per_rtHz / np.sqrt(cv.taus_s)
-    z = np.log(cv.adev_dps / line) * np.sqrt(2 * cv.edf)
-    assert np.max(np.abs(z)) < 4
+    assert_allclose(c.model_adev_dps, c.terms["angle_random_walk"].expected
+                    / np.sqrt(c.curve.taus_s), rtol=1e-12)
+    assert c.max_abs_z < 4
 
 
 def test_readback_is_fs_independent_under_sqrt_fs():
     # "sqrt_fs" makes N the density whatever the sample rate: 1 kHz reads back the same N.
-    # 60 s at 1 kHz: edf(1 s) = 88; the fit window 0.1-10 s bounds the std at 4.1 %.
-    c = allan.check_gyro("MEMS", 60.0, 1000.0, seed=5)
+    c = allan.check_gyro("MEMS", 60.0, SimOptions(fs_hz=1000.0, seed=5), bias_check=False)
+    r = c.terms["angle_random_walk"]
     assert c.convention_factor == 1.0
-    assert abs(c.rel_error) <= c.tolerance
-    assert abs(c.rel_error) <= 3 * c.rel_sigma_bound
+    assert abs(r.rel_error) <= r.tolerance
 
 
-# --------------------------------------------------------------------------- the conventions
+def test_three_terms_read_back_within_their_tolerances(three_terms):
+    c = three_terms
+    assert list(c.terms) == list(allan.TERMS)
+    for term, r in c.terms.items():
+        assert r.visible, term
+        assert r.expected == pytest.approx(r.datasheet, rel=1e-15)   # scale factor off
+        assert abs(r.rel_error) <= r.tolerance, (term, r.rel_error, r.tolerance)
+    # tighter than a factor of 2 on every term, so the check is informative
+    assert max(r.tolerance for r in c.terms.values()) < 0.6
+    assert c.max_abs_z < 4.5
+    # the record is the one record_for derives (1 Hz or more, tau = 1 s on the grid)
+    assert (c.duration_s, c.options.fs_hz) == allan.record_for(THREE_TERMS, FAST_FLICKER)
+
+
+@pytest.mark.parametrize("gyro", SHIPPED)
+def test_shipped_datasheets_read_back(shipped, gyro):
+    c = shipped[gyro]
+    spec = resolve_gyro(gyro)
+    present = {t for t, v in (("angle_random_walk", spec.noise_density_dps_per_rtHz),
+                              ("bias_instability", spec.bias_instability_dps),
+                              ("rate_random_walk", spec.rate_random_walk_dps_per_rts)) if v}
+    assert set(c.terms) == present
+    for term, r in c.terms.items():
+        if r.visible:
+            assert abs(r.rel_error) <= r.tolerance, (term, r.rel_error, r.tolerance)
+        else:
+            assert r.max_share <= allan.VISIBLE_SHARE and np.isnan(r.readback)
+    assert c.within_tolerance
+
+
+def test_the_navigation_rlg_floor_is_not_shown(shipped):
+    # its 0.664 B_f = 3.7e-7 deg/s lies below N / sqrt(tau) up to tau = (N / 0.664 B_f)^2 =
+    # 8,100 s, past the flat range (1-1000 s): the ADEV never shows the bias instability
+    spec = resolve_gyro("navigation_rlg")
+    cross = (spec.noise_density_dps_per_rtHz
+             / (allan.BIAS_INSTABILITY_FACTOR * spec.bias_instability_dps)) ** 2
+    assert cross == pytest.approx(8100, rel=0.01)
+    r = shipped["navigation_rlg"].terms["bias_instability"]
+    assert not r.visible and r.max_share < 0.2
+
+
+def test_fit_recovers_exact_model_coefficients():
+    # Noise-free model curves with a huge edf: the fit must return the coefficients exactly,
+    # for one term (closed form), two and three terms (Gauss-Newton), and with a held term.
+    spec = dataclasses.replace(THREE_TERMS)
+    taus = allan.log_taus(4000.0, 20.0)
+    coef = {"angle_random_walk": _N, "bias_instability": _BF, "rate_random_walk": _K}
+    shapes = allan.term_avar_shapes(spec, taus, allan.TERMS, FAST_FLICKER)
+    edf = np.full(taus.size, 1e12)
+    for terms in (["angle_random_walk"], ["angle_random_walk", "rate_random_walk"],
+                  list(allan.TERMS)):
+        sub = {t: coef[t] for t in terms}
+        adev = allan.model_adev_dps(shapes, sub)
+        fit = allan.fit_terms(taus, adev, edf, {t: shapes[t] for t in terms},
+                              (0.5, taus[-1]))
+        for t in terms:
+            assert fit.coefficients[t] == pytest.approx(coef[t], rel=1e-8), (terms, t)
+    adev = allan.model_adev_dps(shapes, coef)
+    fit = allan.fit_terms(taus, adev, edf, {"angle_random_walk": shapes["angle_random_walk"],
+                                            "rate_random_walk": shapes["rate_random_walk"]},
+                          (0.5, taus[-1]), held={"bias_instability":
+                                                 (_BF, shapes["bias_instability"])})
+    assert fit.coefficients["rate_random_walk"] == pytest.approx(_K, rel=1e-8)
+    assert fit.coefficients["angle_random_walk"] == pytest.approx(_N, rel=1e-8)
+    # Few degrees of freedom: an estimate's ln AVAR sits psi(nu/2) - ln(nu/2) below the truth
+    # on average (chi-square). Data placed exactly at that mean must read back the truth; a fit
+    # that ignored the offset would read the RRW 4-17 % low here.
+    low_edf = np.geomspace(60.0, 3.0, taus.size)
+    biased = adev * np.exp(allan.ln_avar_offset(low_edf) / 2)
+    fit = allan.fit_terms(taus, biased, low_edf, shapes, (0.5, taus[-1]))
+    for t in allan.TERMS:
+        assert fit.coefficients[t] == pytest.approx(coef[t], rel=1e-8), t
+
+
+def test_term_shapes_are_ieee_952():
+    taus = np.array([0.5, 1.0, 3.0, 30.0])
+    sh = allan.term_avar_shapes("FOG", taus, allan.TERMS, FAST_FLICKER)
+    # N / sqrt(tau): N at 1 s; K sqrt(tau / 3): K at 3 s
+    assert_allclose(np.sqrt(sh["angle_random_walk"]), 1 / np.sqrt(taus), rtol=1e-15)
+    assert_allclose(np.sqrt(sh["rate_random_walk"]), np.sqrt(taus / 3), rtol=1e-15)
+    assert np.sqrt(sh["rate_random_walk"][2]) == pytest.approx(1.0, rel=1e-15)
+    # the floor: 0.664 per unit B_f over the flat range (the design's ripple, 1.3 % or less)
+    assert_allclose(np.sqrt(sh["bias_instability"][:3]), allan.BIAS_INSTABILITY_FACTOR,
+                    rtol=0.015)
+    assert allan.BIAS_INSTABILITY_FACTOR == pytest.approx(math.sqrt(2 * math.log(2) / math.pi),
+                                                          rel=1e-15)
+
+
+def test_ln_avar_moments_of_two_degrees_of_freedom():
+    # chi-square with 2 dof / 2 is Exp(1): E[ln X] = -Euler's gamma, Var[ln X] = pi^2 / 6
+    assert allan.ln_avar_offset(2.0) == pytest.approx(-0.5772156649015329, rel=1e-14)
+    assert allan.ln_avar_sd(2.0) == pytest.approx(math.pi / math.sqrt(6.0), rel=1e-14)
+    # large nu: offset -1/nu, sd sqrt(2/nu)
+    assert allan.ln_avar_offset(1e6) == pytest.approx(-1e-6, rel=1e-5)
+    assert allan.ln_avar_sd(1e6) == pytest.approx(math.sqrt(2e-6), rel=1e-5)
+
+
+def test_record_for_white_noise_and_rate_random_walk():
+    # Table 1: one decade above 1 s needs 40 s; the minimum 1 h at 100 Hz applies
+    assert allan.record_for("MEMS") == (3600.0, 100.0)
+    # white noise and rate random walk only: the +1/2 line takes over at
+    # K^2 tau / 3 = N^2 / tau, tau_c = sqrt(3) N / K; the record shows 10^1.5 tau_c and is
+    # four times that (grid of 100 taus per decade: within 2.3 %)
+    spec = dataclasses.replace(get_gyro("FOG"), rate_random_walk_dps_per_rts=1e-4)
+    tau_c = math.sqrt(3.0) * spec.noise_density_dps_per_rtHz / 1e-4
+    duration, fs = allan.record_for(spec)
+    assert duration == pytest.approx(4 * 10 ** 1.5 * tau_c, rel=0.025)
+    assert fs == 100.0 and duration * fs <= 2_000_000
+    # a long record drops the rate but not below 1 Hz (tau = 1 s stays on the grid)
+    slow = dataclasses.replace(spec, rate_random_walk_dps_per_rts=1e-7)
+    d2, fs2 = allan.record_for(slow, max_samples=100_000)
+    assert fs2 == 1.0 and d2 == 100_000.0
+
 
 def test_convention_factor_sqrt_half_fs_reads_back_n_over_sqrt2():
     spec = get_gyro("MEMS")
-    half = Conventions(noise="sqrt_half_fs")
-    assert allan.convention_factor(spec, FS_HZ, half) == pytest.approx(1 / math.sqrt(2),
-                                                                       rel=1e-15)
-    c = allan.check_gyro(spec, DURATION_S, FS_HZ, conventions=half, seed=21)
-    assert c.expected_dps_per_rtHz == pytest.approx(spec.noise_density_dps_per_rtHz
-                                                    / math.sqrt(2), rel=1e-15)
-    assert abs(c.rel_error) <= c.tolerance
-    # distinguishable from the Table 1 value: N/sqrt(2) is 29 % below N, the tolerance is 14 %
-    assert abs(c.readback_dps_per_rtHz / spec.noise_density_dps_per_rtHz - 1) > c.tolerance
+    half = OPTS.replace(noise="sqrt_half_fs", seed=21)
+    assert allan.convention_factor(spec, FS_HZ, half.conventions) == pytest.approx(
+        1 / math.sqrt(2), rel=1e-15)
+    c = allan.check_gyro(spec, DURATION_S, half, bias_check=False)
+    r = c.terms["angle_random_walk"]
+    assert r.expected == pytest.approx(spec.noise_density_dps_per_rtHz / math.sqrt(2),
+                                       rel=1e-15)
+    assert abs(r.rel_error) <= r.tolerance
+    # distinguishable from the Table 1 value: N/sqrt(2) is 29 % below N, the tolerance 7 %
+    assert abs(r.readback / spec.noise_density_dps_per_rtHz - 1) > r.tolerance
     # same seed, same normal draws, scaled by 1/sqrt(2): the ADEV ratio is exact to round-off
-    ref = allan.check_gyro(spec, DURATION_S, FS_HZ, seed=21)
+    ref = allan.check_gyro(spec, DURATION_S, OPTS.replace(seed=21), bias_check=False)
     assert_allclose(c.curve.adev_dps / ref.curve.adev_dps, 1 / math.sqrt(2), rtol=1e-12)
 
 
@@ -105,13 +246,19 @@ def test_convention_factors_of_the_other_conventions():
     assert f(spec, FS_HZ, sources=ErrorSources.only("noise", "scale_factor")) == pytest.approx(
         1 + spec.scale_factor_error_pct / 100, rel=1e-15)
     assert f(spec, FS_HZ, sources=ErrorSources.only("bias")) == 0.0
+    # and so the other terms' expected coefficients
+    k = 1 + THREE_TERMS.scale_factor_error_pct / 100
+    exp = allan.expected_coefficients(THREE_TERMS, FS_HZ,
+                                      sources=ErrorSources.only("bias_instability",
+                                                                "scale_factor"))
+    assert exp == {"bias_instability": pytest.approx(_BF * k, rel=1e-15)}
 
 
 # --------------------------------------------------------------------------- the bias
 
 @pytest.mark.parametrize("gyro", GYROS)
-def test_constant_bias_is_invisible(gyro):
-    b = allan.bias_invisibility(gyro, DURATION_S, FS_HZ, seed=3)
+def test_constant_bias_is_invisible(checks, gyro):
+    b = checks[gyro].bias
     assert b.bias_dps > 0
     # Mean removed (allantools also removes it): identical to the noise alone up to round-off.
     assert b.max_rel_diff_mean_removed < 1e-12
@@ -123,14 +270,10 @@ def test_constant_bias_is_invisible(gyro):
     assert b.bias_only_adev_max_dps < 1e-8 * b.bias_dps
 
 
-def test_bias_floor_reference():
-    # MEMS: 0.1 % of the span 2 x 500 deg/s = 1 deg/s; 0.664 of it (IEEE 952 Annex C)
-    assert allan.BIAS_INSTABILITY_FACTOR == pytest.approx(0.6643, abs=1e-4)
-    assert allan.bias_floor_reference_dps("MEMS") == pytest.approx(
-        allan.BIAS_INSTABILITY_FACTOR * 1.0, rel=1e-12)
-    assert allan.bias_floor_reference_dps("MEMS", Conventions(span="range")) == pytest.approx(
-        allan.BIAS_INSTABILITY_FACTOR * 0.5, rel=1e-12)
-    assert allan.floor_crossing_tau_s(0.01, 0.001) == pytest.approx(100.0, rel=1e-12)
+def test_bias_is_invisible_beside_the_new_terms(three_terms):
+    b = allan.bias_invisibility(dataclasses.replace(THREE_TERMS, bias_pct_span=0.1), 200.0,
+                                SimOptions(fs_hz=20.0, seed=3, conventions=FAST_FLICKER))
+    assert b.max_rel_diff_mean_removed < 1e-12 and b.max_rel_diff_angle_kept < 1e-8
 
 
 # --------------------------------------------------------------------------- the pieces
@@ -145,36 +288,58 @@ def test_log_taus_contains_one_second_and_whole_samples():
 
 
 def test_overlapping_adev_of_columns_matches_single_axis():
-    rate = allan.stationary_output("FOG", 20.0, FS_HZ, seed=1, axis=None)
+    rate = allan.stationary_output("FOG", 20.0, options=OPTS.replace(seed=1), axis=None)
     assert rate.shape == (2000, 3)
     both = allan.overlapping_adev(rate, FS_HZ)
     one = allan.overlapping_adev(rate[:, 1], FS_HZ)
     assert both.adev_dps.shape == (both.taus_s.size, 3)
     assert_allclose(both.adev_dps[:, 1], one.adev_dps, rtol=1e-14)
     assert np.all(both.ci_low_dps < both.adev_dps) and np.all(both.adev_dps < both.ci_high_dps)
+    # a noise type per tau: random-walk FM has fewer degrees of freedom than white FM
+    rw = allan.overlapping_adev(rate[:, 1], FS_HZ, alpha=-2)
+    assert np.all(rw.edf < one.edf)
 
 
-def test_rows_and_markdown(checks):
-    rows = allan.check_rows(checks.values())
+def test_rows_and_markdown(checks, shipped):
+    all_checks = list(checks.values()) + list(shipped.values())
+    rows = report_allan.check_rows(all_checks)
     q = {r["quantity"]: r["value"] for r in rows}
-    for g in ("mems", "fog", "laser"):
-        for what in ("noise_density_readback", "noise_density_table1", "readback_rel_error",
-                     "readback_tolerance"):
+    for g in ("mems", "fog", "laser", "consumer_mems", "tactical_fog", "navigation_rlg"):
+        for what in ("noise_density_readback", "noise_density_datasheet",
+                     "noise_density_rel_error", "noise_density_tolerance", "record_fs"):
             assert f"allan.{g}.{what}" in q
-    assert q["allan.mems.noise_density_table1"] == 0.0035
-    text = allan.check_markdown(list(checks.values()))
-    assert f"{checks['laser'].readback_dps_per_rtHz:.4g}" in text
-    assert "outside" not in text
+    assert q["allan.mems.noise_density_datasheet"] == 0.0035
+    assert q["allan.tactical_fog.rate_random_walk_within_tolerance"] == 1.0
+    assert np.isnan(q["allan.navigation_rlg.bias_instability_readback"])
+    assert "allan.mems.bias_floor_reference" not in q       # nothing derived from the bias
+    assert all(math.copysign(1.0, v) > 0 for v in q.values() if v == 0)
+    text = report_allan.check_markdown(all_checks)
+    r = checks["laser"].terms["angle_random_walk"]
+    assert f"{r.readback:.4g}" in text
+    assert "outside" not in text and "**not shown**" in text
+    assert "B_f of the navigation RLG" in text
+    assert not NEGATIVE_ZERO.search(text)
+    assert "invisible to the Allan deviation" in text
+    assert "tactical FOG: 1.452e+06 s at 1 Hz" in report_allan.conditions_text(all_checks)
+
+
+def test_plot_adev(checks, shipped):
+    import matplotlib.pyplot as plt
+    fig = report_allan.plot_adev({"Table 1": list(checks.values()),
+                                  "datasheets": list(shipped.values())}, "test")
+    assert len(fig.axes) == 2 and fig.axes[1].get_xscale() == "log"
+    plt.close(fig)
+    assert report_allan.fmt(-0.0) == "0" and report_allan.fmt(-1e-9, ".2f") == "0.00"
 
 
 # --------------------------------------------------------------------------- bad inputs
 
 @pytest.mark.parametrize("call, name", [
-    (lambda: allan.stationary_output("MEMS", -1.0, FS_HZ), "duration_s"),
-    (lambda: allan.stationary_output("MEMS", 10.0, 0.0), "fs_hz"),
-    (lambda: allan.stationary_output("MEMS", 10.0, FS_HZ, axis=3), "axis"),
-    (lambda: allan.stationary_output("MEMS", 10.0, FS_HZ, seed=None), "seed"),
-    (lambda: allan.stationary_output("gyro-x", 10.0, FS_HZ), "gyro"),
+    (lambda: allan.stationary_output("MEMS", -1.0), "duration_s"),
+    (lambda: allan.stationary_output("MEMS", 10.0, options="fast"), "options"),
+    (lambda: allan.stationary_output("MEMS", 10.0, axis=3), "axis"),
+    (lambda: allan.stationary_output("MEMS", 10.0, sources="all"), "sources"),
+    (lambda: allan.stationary_output("gyro-x", 10.0), "gyro"),
     (lambda: allan.overlapping_adev(np.ones((4, 3, 2)), FS_HZ), "rate_dps"),
     (lambda: allan.overlapping_adev([0.0, np.nan, 1.0, 2.0], FS_HZ), "rate_dps"),
     (lambda: allan.overlapping_adev(np.zeros(100), -FS_HZ), "fs_hz"),
@@ -182,19 +347,30 @@ def test_rows_and_markdown(checks):
     (lambda: allan.overlapping_adev(np.zeros(100), FS_HZ, [0.6]), "taus_s"),
     (lambda: allan.overlapping_adev(np.zeros(100), FS_HZ, [0.02, 0.01]), "taus_s"),
     (lambda: allan.overlapping_adev(np.zeros(100), FS_HZ, ci=1.5), "ci"),
-    (lambda: allan.noise_density_from_adev([1.0, 2.0], [1.0]), "adev_dps"),
-    (lambda: allan.noise_density_from_adev([1.0, 2.0], [1.0, -1.0]), "adev_dps"),
-    (lambda: allan.noise_density_from_adev([1.0, 2.0], [1.0, 0.7], (5.0, 1.0)), "tau_range_s"),
-    (lambda: allan.noise_density_from_adev([1.0, 2.0], [1.0, 0.7], (10.0, 20.0)),
-     "tau_range_s"),
-    (lambda: allan.noise_density_from_adev([-1.0, 2.0], [1.0, 0.7]), "taus_s"),
+    (lambda: allan.overlapping_adev(np.zeros(100), FS_HZ, [0.01, 0.02], alpha=[0]), "alpha"),
+    (lambda: allan.fit_terms([1.0, 2.0], [1.0], [9.0, 9.0], {"angle_random_walk": [1, 1]}),
+     "adev_dps"),
+    (lambda: allan.fit_terms([1.0, 2.0], [1.0, -1.0], [9.0, 9.0],
+                             {"angle_random_walk": [1, 1]}), "adev_dps"),
+    (lambda: allan.fit_terms([1.0, 2.0], [1.0, 0.7], [9.0, 9.0],
+                             {"angle_random_walk": [1, 1]}, (5.0, 1.0)), "tau_range_s"),
+    (lambda: allan.fit_terms([1.0, 2.0], [1.0, 0.7], [9.0, 9.0],
+                             {"angle_random_walk": [1, 1]}, (10.0, 20.0)), "tau_range_s"),
+    (lambda: allan.fit_terms([1.0, 2.0], [1.0, 0.7], [9.0, 9.0], {}), "shapes"),
+    (lambda: allan.fit_terms([1.0, 2.0], [1.0, 0.7], [9.0, 9.0],
+                             {"angle_random_walk": [1, -1]}, (0.5, 3.0)), "shapes"),
+    (lambda: allan.fit_terms([-1.0, 2.0], [1.0, 0.7], [9.0, 9.0],
+                             {"angle_random_walk": [1, 1]}), "taus_s"),
     (lambda: allan.adev_slope([1.0, 20.0], [1.0, 0.2]), "tau_range_s"),
-    (lambda: allan.readback_sigma_bound([1.0, 2.0], [0.0, 3.0]), "edf"),
-    (lambda: allan.readback_tolerance("curve"), "curve"),
+    (lambda: allan.slope_sigma_bound([1.0, 2.0], [0.0, 3.0], (0.5, 3.0)), "edf"),
     (lambda: allan.log_taus(10.0, FS_HZ, per_decade=0), "per_decade"),
-    (lambda: allan.floor_crossing_tau_s(0.01, 0.0), "floor_dps"),
-    (lambda: allan.check_gyro("MEMS", 10.0, FS_HZ, sources=ErrorSources.only("bias")),
-     "sources"),
+    (lambda: allan.log_taus(10.0, FS_HZ, max_fraction=0.7), "max_fraction"),
+    (lambda: allan.term_avar_shapes("MEMS", [1.0], ["flicker"]), "terms"),
+    (lambda: allan.record_for("MEMS", max_samples=10), "max_samples"),
+    (lambda: allan.check_gyro("MEMS", 10.0, sources=ErrorSources.only("bias")), "sources"),
+    (lambda: allan.check_gyro("MEMS", 10.0, axis=None), "axis"),
+    (lambda: allan.AdevCurve(np.array([1.0]), np.ones(1), np.ones(1), np.ones(1), np.ones(1),
+                             0.5, np.zeros(1, int), 10, 1.0).index(2.0), "tau_s"),
 ])
 def test_bad_input_raises_value_error_naming_the_parameter(call, name):
     with pytest.raises(ValueError, match=rf"^{name}\b"):

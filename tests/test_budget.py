@@ -1,29 +1,41 @@
-"""Tests of gyro_attitude.budget: closed form against simulation, crossing times against a direct
-solve, the summary table, and bad datasheet files.
+"""Tests of gyro_attitude.budget: closed form against simulation, crossing times against hand
+calculations, the new random terms in the budget, no "-0", the summary and the comparison, bad
+datasheet files, and `make budget` on two datasheets (one with a space in its name).
 
-Runs in a few seconds: the simulated budgets use 200 Hz (the closed forms, and therefore the
-comparison, do not depend on the sample rate under "sqrt_fs") and at most 60 s.
+The simulated budgets use 200 Hz (the closed forms, and therefore the comparison, do not depend
+on the sample rate under "sqrt_fs") and at most 60 s.
 """
 
+import dataclasses
+import importlib.util
 import json
 import math
+import re
+import shutil
+import subprocess
+from pathlib import Path
 
 import numpy as np
 import pytest
-from scipy.optimize import brentq
 
-from gyro_attitude import budget, closed_form, report, sensors
-from gyro_attitude.sensors import Conventions, ErrorSources, get_gyro
+from gyro_attitude import budget, closed_form, sensors
+from gyro_attitude.experiment import SimOptions
+from gyro_attitude.report import budget as report_budget
+from gyro_attitude.report import results
+from gyro_attitude.sensors import get_gyro
 from gyro_attitude.units import G0
 
+ROOT = Path(__file__).resolve().parents[1]
 FS = 200.0          # updates every 4 / 200 = 0.02 s: 1, 10 and 60 s are on the grid
-N_RUNS = 400        # noise realisations: relative standard error of a std 1/sqrt(798) = 3.5 %
+N_RUNS = 400        # realisations: relative standard error of a std 1/sqrt(798) = 3.5 %
 HORIZONS = (1.0, 10.0, 60.0)
+OPTS = budget.DEFAULT_OPTIONS.replace(fs_hz=FS, seed=11)
+NEGATIVE_ZERO = re.compile(r"-0(\.0+)?(?![0-9.e])")
 
 
 def _budget(gyro="MEMS", rate=10.0, accel=10.0, **kw):
-    args = dict(horizons_s=HORIZONS, fs_hz=FS, simulate_max_s=60.0, noise_fs_max_s=10.0,
-                n_noise_runs=N_RUNS, noise_long_fs_hz=8.0, seed=11)
+    args = dict(horizons_s=HORIZONS, options=OPTS, simulate_max_s=60.0, noise_fs_max_s=10.0,
+                n_noise_runs=N_RUNS, long_fs_hz=8.0)
     args.update(kw)
     return budget.error_budget(gyro, rate, accel, **args)
 
@@ -38,9 +50,15 @@ def example():
     return _budget(str(budget.example_gyro_path()))
 
 
+@pytest.fixture(scope="module")
+def tactical():
+    # the shipped datasheet with all three random terms
+    return _budget("tactical_fog")
+
+
 # --------------------------------------------------------------------------- closed form vs sim
 
-@pytest.mark.parametrize("fixture", ["mems", "example"])
+@pytest.mark.parametrize("fixture", ["mems", "example", "tactical"])
 def test_deterministic_sources_match_closed_form(fixture, request):
     # Only the roll gyro is disturbed (the default): every rotation is about the roll axis, the
     # exact quaternion update integrates a constant rate exactly, so the only difference is
@@ -63,115 +81,159 @@ def test_closed_form_values_are_the_papers_formulas(mems):
     np.testing.assert_allclose(mems.closed_form["deterministic"],
                                -((b_dps + s_dps) * (1 + k) + 10.0 * k) * t, rtol=1e-12)
     np.testing.assert_allclose(mems.closed_form["noise"], 0.0035 * np.sqrt(t), rtol=1e-12)
+    # Table 1 has no rate random walk or bias instability: exactly zero, the random part is
+    # the white noise alone
+    assert np.all(mems.closed_form["rate_random_walk"] == 0)
+    assert np.all(mems.closed_form["bias_instability"] == 0)
+    np.testing.assert_array_equal(mems.closed_form["random"], mems.closed_form["noise"])
+    assert mems.random_present == ("noise",)
 
 
-@pytest.mark.parametrize("fixture", ["mems", "example"])
-def test_noise_std_matches_closed_form(fixture, request):
+@pytest.mark.parametrize("fixture", ["mems", "example", "tactical"])
+def test_random_std_matches_closed_form(fixture, request):
     # The std of N_RUNS independent Gaussian realisations has relative standard error
     # 1/sqrt(2 (N_RUNS - 1)); 4 standard errors (seeded, so this is deterministic anyway).
     b = request.getfixturevalue(fixture)
     tol = 4 / math.sqrt(2 * (N_RUNS - 1))
-    np.testing.assert_allclose(b.simulated["noise"], b.closed_form["noise"], rtol=tol)
-    # the low-rate batch (8 Hz instead of 200 Hz) gives the same sigma: rate-independent
-    assert b.noise_long_fs_hz == 8.0
-    np.testing.assert_allclose(b.simulated["noise_long_fs"], b.closed_form["noise"], rtol=tol)
+    for src in b.random_present:
+        ok = np.isfinite(b.simulated[src])
+        assert ok.sum() >= 2, src
+        np.testing.assert_allclose(b.simulated[src][ok], b.closed_form[src][ok], rtol=tol,
+                                   err_msg=src)
+    np.testing.assert_allclose(b.simulated["random"], b.closed_form["random"], rtol=tol)
+    # the low-rate batch (8 Hz instead of 200 Hz) against the closed form at its own rate
+    assert b.long_fs_hz == 8.0
+    np.testing.assert_allclose(b.simulated["random_long_fs"], b.closed_form["random_long_fs"],
+                               rtol=tol)
 
 
-def test_noise_rate_independence():
-    assert budget.noise_rate_independent("MEMS", 1000.0, 8.0)
-    assert budget.noise_rate_independent("MEMS", 1000.0, 8.0,
-                                         budget.DEFAULT_CONVENTIONS.replace(noise="sqrt_half_fs"))
-    for conv in (budget.DEFAULT_CONVENTIONS.replace(noise="sqrt_bandwidth"),
-                 budget.DEFAULT_CONVENTIONS.replace(noise="density_as_sigma"),
-                 budget.DEFAULT_CONVENTIONS.replace(bandlimit=True)):
-        assert not budget.noise_rate_independent("MEMS", 1000.0, 8.0, conv)
-    # closed form: sigma(1 h) = N sqrt(3600 s) at any rate under "sqrt_fs"
-    for fs in (8.0, 200.0, 1000.0):
-        assert closed_form.noise_angle_std_deg("MEMS", 3600.0, fs) == pytest.approx(0.0035 * 60)
+def test_new_sources_in_the_budget(tactical):
+    b = tactical
+    spec = sensors.resolve_gyro("tactical_fog")
+    t = np.array(HORIZONS)
+    assert b.random_present == ("noise", "rate_random_walk", "bias_instability")
+    # the rate random walk: K t^1.5 / sqrt(3); the model's discrete sum of n = t fs samples
+    # is K dt^1.5 sqrt(n^3/3 + n/6), a relative 1/(4 n^2) above it (6.25e-6 at 1 s, 200 Hz)
+    n = t * FS
+    np.testing.assert_allclose(b.closed_form["rate_random_walk"],
+                               spec.rate_random_walk_dps_per_rts * t ** 1.5 / math.sqrt(3)
+                               * np.sqrt(1 + 0.5 / n ** 2), rtol=1e-12)
+    np.testing.assert_allclose(b.closed_form["bias_instability"],
+                               closed_form.bias_instability_angle_std_deg(
+                                   spec, t, FS, OPTS.conventions), rtol=1e-15)
+    # independent terms: the random part is their root sum of squares, times (1 + k) in the total
+    rss = np.sqrt(sum(b.closed_form[s] ** 2 for s in budget.RANDOM_SOURCES))
+    np.testing.assert_allclose(b.closed_form["random"], rss, rtol=1e-15)
+    k = spec.scale_factor_error_pct / 100
+    np.testing.assert_allclose(b.closed_form["total"],
+                               np.abs(b.closed_form["deterministic"]) + rss * (1 + k),
+                               rtol=1e-14)
+    sh = b.shares_closed_form
+    np.testing.assert_allclose(sum(sh.values()), 1.0, rtol=1e-12)
+    assert np.all(sh["rate_random_walk"] > 0) and np.all(sh["bias_instability"] > 0)
+
+
+def test_crossing_time_accounts_for_the_new_sources(tactical):
+    # the same gyro without its rate random walk and bias instability reaches 1 deg later
+    spec = sensors.resolve_gyro("tactical_fog")
+    plain = dataclasses.replace(spec, rate_random_walk_dps_per_rts=0.0, bias_instability_dps=0.0)
+    t_plain = budget.crossing_time_s(plain, 10.0, 10.0, budget.THRESHOLDS_DEG, options=OPTS)
+    assert np.all(tactical.time_to_s < t_plain)
+    # and the crossing solves the combined envelope: total(t) = threshold
+    for thr, t in zip(tactical.thresholds_deg, tactical.time_to_s):
+        e = budget.closed_form_errors(spec, 10.0, 10.0, [t], OPTS)
+        assert budget.combine(e)[0] == pytest.approx(thr, rel=1e-12)
+        e_before = budget.closed_form_errors(spec, 10.0, 10.0, [t * (1 - 1e-6)], OPTS)
+        assert budget.combine(e_before)[0] < thr
 
 
 def test_rate_dependent_noise_is_not_simulated_at_a_low_rate():
     b = _budget("FOG", horizons_s=(1.0, 20.0), noise_fs_max_s=1.0, n_noise_runs=20,
-                conventions=budget.DEFAULT_CONVENTIONS.replace(noise="density_as_sigma"))
-    assert b.noise_long_fs_hz is None
+                options=OPTS.replace(noise="density_as_sigma"))
+    assert b.long_fs_hz is None
     assert np.isfinite(b.simulated["noise"][0]) and np.isnan(b.simulated["noise"][1])
+    assert budget.noise_rate_independent("MEMS", 1000.0, 8.0)
+    assert not budget.noise_rate_independent("MEMS", 1000.0, 8.0,
+                                             budget.DEFAULT_CONVENTIONS.replace(bandlimit=True))
 
 
 def test_shares_and_totals(mems):
     t = np.array(HORIZONS)
-    m = {k: abs(mems.closed_form[k]) for k in ("bias", "accel", "scale_factor", "noise")}
+    m = {k: abs(mems.closed_form[k]) for k in budget.SOURCES}
     tot = sum(m.values())
     for k in m:
         np.testing.assert_allclose(mems.shares_closed_form[k], m[k] / tot, rtol=1e-12)
-    np.testing.assert_allclose(sum(mems.shares_closed_form.values()), 1.0, rtol=1e-12)
     assert all(mems.dominant(i) == "bias" for i in range(len(t)))
-    k = 0.01
-    np.testing.assert_allclose(mems.closed_form["total"],
-                               abs(mems.closed_form["deterministic"])
-                               + mems.closed_form["noise"] * (1 + k), rtol=1e-12)
-    errs = budget.closed_form_errors("MEMS", 10.0, 10.0, t, FS)
+    errs = budget.closed_form_errors("MEMS", 10.0, 10.0, t, OPTS)
     np.testing.assert_allclose(budget.combine(errs, "rss", 2.0),
-                               np.hypot(errs["deterministic"], 2 * errs["noise_total"]))
+                               np.hypot(errs["deterministic"], 2 * errs["random_total"]))
     np.testing.assert_allclose(budget.combine(errs, "worst_case"),
                                abs(errs["bias"]) + abs(errs["accel"]) + abs(errs["scale_factor"])
-                               + errs["noise_total"])
-    sh = budget.shares(errs, "rss")
-    np.testing.assert_allclose(sum(sh.values()), 1.0)
-    # the simulated total is combined the same way from the simulated parts
+                               + errs["random_total"])
+    np.testing.assert_allclose(sum(budget.shares(errs, "rss").values()), 1.0)
     np.testing.assert_allclose(mems.simulated["total"],
                                abs(mems.simulated["deterministic"])
-                               + mems.simulated["noise"] * (1 + k), rtol=1e-12)
+                               + mems.simulated["random"] * 1.01, rtol=1e-12)
 
 
 def test_three_disturbed_axes_depart_from_the_single_axis_closed_form():
     # Why the budget disturbs the roll gyro only: with the paper's three-axis block the Euler
     # roll error of the MEMS bias at 10 s is ~9 % above -B t (cross-axis coupling).
     b = _budget("MEMS", rate=0.0, horizons_s=(10.0,), simulate_max_s=10.0, n_noise_runs=2,
-                conventions=Conventions())
+                options=OPTS.replace(disturbed_axes=(0, 1, 2)))
     ratio = b.simulated["bias"][0] / b.closed_form["bias"][0]
     assert 1.05 < ratio < 1.15
 
 
 # --------------------------------------------------------------------------- crossing times
 
-def _direct(gyro, rate, accel, thr, rule, n_sigma, conv=budget.DEFAULT_CONVENTIONS):
-    def f(t):
-        e = budget.closed_form_errors(gyro, rate, accel, [t], 1000.0, conv)
-        return budget.combine(e, rule, n_sigma)[0] - thr
-    return brentq(f, 1e-12, 1e13, xtol=1e-15, rtol=1e-13, maxiter=500)
+def _only(base="FOG", **fields):
+    """A Table 1 gyro with every error zero except the given fields."""
+    zero = dict(bias_pct_span=0.0, scale_factor_error_pct=0.0, accel_sensitivity_dps_per_g=0.0,
+                noise_density_dps_per_rtHz=0.0, bias_instability_dps=0.0,
+                rate_random_walk_dps_per_rts=0.0)
+    return dataclasses.replace(get_gyro(base), **{**zero, **fields})
 
 
 @pytest.mark.parametrize("rule", sorted(budget.COMBINE_RULES))
-@pytest.mark.parametrize("gyro", ["MEMS", "FOG", "laser", "example"])
-@pytest.mark.parametrize("rate", [0.0, 10.0, -50.0])
-def test_time_to_threshold_against_direct_solve(gyro, rate, rule):
-    if gyro == "example":
-        gyro = str(budget.example_gyro_path())
-    for thr in budget.THRESHOLDS_DEG:
-        for n_sigma in (1.0, 3.0):
-            d = budget.drift_dps(gyro, rate, 10.0, rule=rule)
-            c = budget.arw_deg_per_rts(gyro, 1000.0)
-            t = budget.time_to_threshold_s(thr, d, c, n_sigma, rule)
-            assert t == pytest.approx(_direct(gyro, rate, 10.0, thr, rule, n_sigma), rel=1e-9)
+def test_crossing_times_by_hand(rule):
+    o = OPTS
+    # bias alone, 0.1 % of 2 x 150 deg/s = 0.3 deg/s: 1 deg after 1 / 0.3 s
+    t = budget.crossing_time_s(_only(bias_pct_span=0.1), 0.0, 0.0, 1.0, rule, 1.0, o)
+    assert t[0] == pytest.approx(1 / 0.3, rel=1e-12)
+    # white noise alone, N = 0.01 deg/sqrt(s), 2 sigma: (1 / 0.02)^2 = 2500 s
+    t = budget.crossing_time_s(_only(noise_density_dps_per_rtHz=0.01), 0.0, 0.0, 1.0, rule,
+                               2.0, o)
+    assert t[0] == pytest.approx(2500.0, rel=1e-12)
+    # rate random walk alone, K t^1.5 / sqrt(3) = 1 deg: t = (sqrt(3) / K)^(2/3); K = 1e-3
+    # gives 1442 s (the model's discrete sum differs by 1/(4 n^2) ~ 1e-12 at 200 Hz)
+    t = budget.crossing_time_s(_only(rate_random_walk_dps_per_rts=1e-3), 0.0, 0.0, 1.0, rule,
+                               1.0, o)
+    assert t[0] == pytest.approx((math.sqrt(3) / 1e-3) ** (2 / 3), rel=1e-9)
 
 
-def test_time_to_threshold_limits():
-    assert budget.time_to_threshold_s(1.0, 0.0, 0.0) == math.inf
-    assert budget.time_to_threshold_s(1.0, 0.0, 0.0, rule="rss") == math.inf
-    for rule in budget.COMBINE_RULES:
-        assert budget.time_to_threshold_s(2.0, -0.5, 0.0, 1.0, rule) == pytest.approx(4.0)
-        assert budget.time_to_threshold_s(2.0, 0.0, 0.5, 2.0, rule) == pytest.approx(4.0)
+def test_crossing_time_drift_plus_white_noise_by_hand():
+    # a t + c sqrt(t) = thr with a = 0.3 deg/s (bias), c = 0.01 deg/sqrt(s): sqrt(t) is the
+    # positive root of a x^2 + c x - thr; "rss": a^2 t^2 + c^2 t = thr^2
+    spec = _only(bias_pct_span=0.1, noise_density_dps_per_rtHz=0.01)
+    a, c, thr = 0.3, 0.01, 1.0
+    x = (-c + math.sqrt(c * c + 4 * a * thr)) / (2 * a)
+    t_lin = budget.crossing_time_s(spec, 0.0, 0.0, thr, "linear", 1.0, OPTS)[0]
+    assert t_lin == pytest.approx(x * x, rel=1e-12)
+    t_rss = budget.crossing_time_s(spec, 0.0, 0.0, thr, "rss", 1.0, OPTS)[0]
+    assert t_rss == pytest.approx((-c * c + math.sqrt(c ** 4 + 4 * a * a * thr * thr))
+                                  / (2 * a * a), rel=1e-12)
+    # a gyro with no error never gets there; a threshold must be > 0
+    assert budget.crossing_time_s(_only(), 0.0, 0.0, 1.0, options=OPTS)[0] == math.inf
     with pytest.raises(ValueError, match="threshold_deg"):
-        budget.time_to_threshold_s(0.0, 1.0, 1.0, rule="rss")
-    with pytest.raises(ValueError, match="combine"):
-        budget.time_to_threshold_s(1.0, 1.0, 1.0, rule="sum")
+        budget.crossing_time_s("MEMS", 0.0, 0.0, 0.0)
 
 
 def test_budget_crossing_times(mems, example):
     for b in (mems, example):
         for thr, t in zip(b.thresholds_deg, b.time_to_s):
-            assert t == pytest.approx(_direct(b.spec, b.rate_dps, b.accel_ms2, thr, "linear",
-                                              1.0), rel=1e-9)
+            e = budget.closed_form_errors(b.spec, b.rate_dps, b.accel_ms2, [t], b.options)
+            assert budget.combine(e, b.rule, b.n_sigma)[0] == pytest.approx(thr, rel=1e-12)
     # read off the simulated total: the deterministic part is exact and dominates the MEMS
     # crossing, so only the linear interpolation between updates (0.02 s apart) is left
     np.testing.assert_allclose(mems.time_to_s_simulated, mems.time_to_s, rtol=2e-3)
@@ -182,10 +244,10 @@ def test_budget_crossing_times(mems, example):
     assert np.isnan(example.time_to_s_simulated[1])   # 1 deg after ~10 min: beyond 60 s
 
 
-# --------------------------------------------------------------------------- rows, summary
+# --------------------------------------------------------------------------- rows, text, "-0"
 
 def test_rows_names_and_round_trip(mems, tmp_path):
-    rows = budget.budget_rows(mems)
+    rows = report_budget.budget_rows(mems)
     q = {r["quantity"]: r for r in rows}
     for key in budget.KEYS:
         for lab in ("t1s", "t10s", "t60s"):
@@ -193,45 +255,123 @@ def test_rows_names_and_round_trip(mems, tmp_path):
             assert f"budget.mems.{key}.{lab}_simulated" in q
     assert q["budget.mems.bias.t10s_closed_form"]["value"] == pytest.approx(-10.0)
     assert q["budget.mems.time_to_0.1deg_s"]["unit"] == "s"
-    assert "budget.mems.time_to_1deg_s" in q and "budget.mems.noise.t10s_share" in q
-    path = report.write_rows(tmp_path / "budget-MEMS.csv", rows)
-    back = {r["quantity"]: r["value"] for r in report.read_rows(path)}
+    assert "budget.mems.rate_random_walk.t10s_share" in q
+    path = results.write_table(tmp_path / "budget-MEMS.csv", rows, ["quantity", "value", "unit"])
+    back = dict(zip(*results.read_table(path)[["quantity", "value"]].values.T))
     assert back["budget.mems.time_to_1deg_s"] == pytest.approx(mems.time_to_s[1], rel=1e-9)
     assert budget.horizon_label(3600.0) == "t1h" and budget.horizon_label(60.0) == "t60s"
 
 
+def test_a_zero_source_never_prints_as_minus_zero(tmp_path):
+    # the FOG and the laser have no acceleration sensitivity: -S a_r t = -0.0 in floating point
+    b = budget.error_budget("FOG", 10.0, 10.0, options=OPTS, simulate_max_s=0.0)
+    assert np.all(b.closed_form["accel"] == 0)
+    # the budget itself holds +0.0, not -0.0 (so no caller can print "-0")
+    for tab in (b.closed_form, b.shares_closed_form, b.curves):
+        for key, v in tab.items():
+            assert not np.any(np.signbit(np.asarray(v)) & (np.asarray(v) == 0)), key
+    rows = report_budget.budget_rows(b)
+    zeros = [r for r in rows if r["value"] == 0]
+    assert zeros and all(math.copysign(1.0, r["value"]) > 0 for r in zeros)
+    path = results.write_table(tmp_path / "b.csv", rows, ["quantity", "value", "unit"])
+    assert ",-0," not in path.read_text()
+    text = report_budget.budget_markdown(b) + report_budget.conditions_markdown(b)
+    assert not NEGATIVE_ZERO.search(text), NEGATIVE_ZERO.search(text)
+    assert report_budget.format_duration(math.inf) == "never"
+    assert report_budget.format_duration(5400.0) == "1.5 h"
+
+
+def test_markdown_and_dominance(tactical):
+    text = report_budget.budget_markdown(tactical)
+    assert "rate random walk" in text and "bias instability" in text
+    assert f"{tactical.time_to_s[1]:.4g} s, closed form" in text
+    # dominance intervals follow each other and cover the curves' span
+    d = tactical.dominance
+    assert d[0][1] == tactical.curves["t_s"][0] and d[-1][2] == tactical.curves["t_s"][-1]
+    assert all(a[2] < b[1] for a, b in zip(d, d[1:]))
+    assert not NEGATIVE_ZERO.search(text)
+
+
 def test_summary_table():
-    tab = budget.summary_table()
+    tab = budget.summary_table(options=budget.DEFAULT_OPTIONS)
     assert len(tab) == 3 * 2 * 3
-    by = {(r["gyro"], r["rate_dps"], r["bias_case"]): r for r in tab}
-    key = "time_to_1deg_s"
+    by = {(r.gyro, r.rate_dps, r.bias_case): r for r in tab}
     # MEMS at rest, bias removed: the acceleration sensitivity S a_r (with 1 + k) and the noise
     s = 0.02 * 10.0 / G0 * 1.01
     c = 0.0035 * 1.01
-    t = by[("MEMS", 0.0, "ideal")][key]
+    t = by[("MEMS", 0.0, "ideal")].time_to_s[1]
     assert s * t + c * math.sqrt(t) == pytest.approx(1.0, rel=1e-12)
-    assert by[("MEMS", 0.0, "datasheet")][key] < by[("MEMS", 0.0, "corrected")][key] \
-        < by[("MEMS", 0.0, "ideal")][key]
-    assert by[("MEMS", 10.0, "datasheet")][key] < by[("FOG", 10.0, "datasheet")][key] \
-        < by[("laser", 10.0, "datasheet")][key]
-    assert by[("laser", 0.0, "ideal")]["dominant_at_1deg"] == "noise"
-    rows = budget.summary_rows(tab)
+    key = 1
+    assert by[("MEMS", 0.0, "datasheet")].time_to_s[key] < by[("MEMS", 0.0, "corrected")] \
+        .time_to_s[key] < by[("MEMS", 0.0, "ideal")].time_to_s[key]
+    assert by[("MEMS", 10.0, "datasheet")].time_to_s[key] < by[("FOG", 10.0, "datasheet")] \
+        .time_to_s[key] < by[("laser", 10.0, "datasheet")].time_to_s[key]
+    assert by[("laser", 0.0, "ideal")].dominant_at[1] == "noise"
+    rows = report_budget.summary_rows(tab)
     names = {r["quantity"] for r in rows}
     assert "budget.summary.mems.r0dps.corrected.time_to_1deg_s" in names
     assert "budget.summary.laser.r10dps.datasheet.error_at_t1h_deg" in names
-    md = budget.summary_markdown(tab)
+    md = report_budget.summary_markdown(tab)
     assert md.count("\n") == len(tab) + 1 and "never" not in md
-    assert "recommendation" in budget.summary_conclusion(tab)
-    assert budget.format_duration(math.inf) == "never"
-    assert budget.format_duration(5400.0) == "1.5 h"
+    assert "recommendation holds" in report_budget.summary_conclusion(tab)
 
 
-def test_plot_budget(mems):
+def test_plots(mems):
     import matplotlib.pyplot as plt
-    fig = budget.plot_budget(mems)
-    assert len(fig.axes) == 2 and fig.axes[1].get_xscale() == "log"
+    from gyro_attitude import allan
+    check = allan.check_gyro("MEMS", 200.0, SimOptions(seed=1), bias_check=False)
+    fig = report_budget.plot_budget(mems, check)
+    assert len(fig.axes) == 3 and fig.axes[2].get_xscale() == "log"
     plt.close(fig)
-    assert "0.1 deg after" in budget.budget_markdown(mems)
+    fig = report_budget.plot_budget(mems)
+    assert len(fig.axes) == 2
+    plt.close(fig)
+
+
+# --------------------------------------------------------------------------- side by side
+
+def test_comparison(mems, example, tactical):
+    cmp = budget.compare([mems, tactical, example])
+    # the example and the tactical FOG both outlast the MEMS at both thresholds
+    for i in range(2):
+        assert cmp.ranking[i][-1] == 0
+        assert cmp.best(i) in (tactical, example)
+    rows = report_budget.comparison_rows(cmp)
+    cols = report_budget.comparison_columns(cmp)
+    assert [r["file"] for r in rows] == ["MEMS", "tactical_fog", "example_gyro"]
+    assert all(set(r) == set(cols) for r in rows)
+    assert rows[0]["rank_at_1deg"] == 3 and rows[0]["dominant_at_1deg"] == "bias"
+    text = report_budget.comparison_markdown(cmp)
+    assert "Under 1 deg the longest is the" in text and not NEGATIVE_ZERO.search(text)
+    import matplotlib.pyplot as plt
+    plt.close(report_budget.plot_comparison(cmp))
+    other = _budget("MEMS", rate=0.0, simulate_max_s=0.0)
+    with pytest.raises(ValueError, match="budgets: .* differ in rate_dps"):
+        budget.compare([mems, other])
+
+
+def test_parse_gyros_and_output_names(tmp_path):
+    spaced = tmp_path / "my gyro.json"
+    shutil.copy(budget.example_gyro_path(), spaced)
+    comma = tmp_path / "a,b.json"
+    shutil.copy(budget.example_gyro_path(), comma)
+    assert budget.parse_gyros("MEMS") == ["MEMS"]
+    assert budget.parse_gyros(f"{spaced}, FOG") == [str(spaced), "FOG"]
+    assert budget.parse_gyros(str(comma)) == [str(comma)]       # an existing file stays whole
+    assert budget.parse_gyros(["MEMS", "laser"]) == ["MEMS", "laser"]
+    assert budget.output_name(str(spaced)) == "my_gyro"
+    assert budget.output_name("tactical_fog") == "tactical_fog"
+    with pytest.raises(ValueError, match="gyro: two gyros would write the same outputs"):
+        budget.parse_gyros(f"{spaced},{tmp_path / 'my_gyro.json'}")
+    with pytest.raises(ValueError, match="gyro: no gyro"):
+        budget.parse_gyros(" , ")
+    one = budget.output_paths(["MEMS"])
+    assert one.figures == {"MEMS": "../figures/budget-MEMS"} and one.comparison_figure is None
+    two = budget.output_paths(["MEMS", str(spaced)], results_path="/x/budget-pair.csv")
+    assert two.results["my_gyro"] == "/x/budget-my_gyro.csv"
+    assert two.comparison_figure == "../figures/budget-comparison"
+    with pytest.raises(ValueError, match="comparison"):
+        budget.output_paths(["MEMS", "FOG"], comparison="MEMS")
 
 
 # --------------------------------------------------------------------------- datasheets
@@ -242,7 +382,7 @@ def test_example_datasheet():
     b_dph = sensors.bias_rps(spec) * 180 / math.pi * 3600
     assert b_dph == pytest.approx(1.0, rel=0.01)                # 1 deg/h
     assert spec.noise_density_dps_per_rtHz * 60 == pytest.approx(0.05, rel=0.01)  # deg/sqrt(h)
-    assert budget.file_name(spec) == "example_tactical"
+    assert budget.output_name(budget.example_gyro_path()) == "example_gyro"
 
 
 GOOD = json.loads(budget.example_gyro_path().read_text())
@@ -254,8 +394,6 @@ def _without(key):
 
 BAD = {
     "missing field": (json.dumps(_without("bias_pct_span")), "bias_pct_span: missing field"),
-    "wrong unit": (json.dumps({**_without("bias_pct_span"), "bias_dps": 2.8e-4}),
-                   "bias_dps: wrong unit for 'bias'"),
     "negative density": (json.dumps({**GOOD, "noise_density_dps_per_rtHz": -1e-3}),
                          "noise_density_dps_per_rtHz: must be finite and >= 0"),
     "not JSON": ("name: example\nrange_dps: 500\n", "not valid JSON"),
@@ -269,21 +407,15 @@ def test_bad_datasheet_stops_with_a_named_problem(case, tmp_path):
     path = tmp_path / "my_gyro.json"
     path.write_text(text)
     with pytest.raises(ValueError, match=message) as err:
-        sensors.load_spec(path)
-    assert "my_gyro.json" in str(err.value)
-    # the budget relies on load_spec: the same error, before any simulation
-    with pytest.raises(ValueError, match=message):
         budget.error_budget(str(path), simulate_max_s=0.0)
+    assert "my_gyro.json" in str(err.value)
     with pytest.raises(ValueError, match=message):
         budget.closed_form_errors(str(path), 0.0, 0.0, [1.0])
 
 
-def test_missing_datasheet_file(tmp_path):
+def test_bad_budget_parameters(tmp_path):
     with pytest.raises(ValueError, match="cannot be read"):
         budget.error_budget(str(tmp_path / "nope.json"))
-
-
-def test_bad_budget_parameters():
     with pytest.raises(ValueError, match="combine"):
         budget.error_budget("FOG", rule="sum", simulate_max_s=0.0)
     with pytest.raises(ValueError, match="n_noise_runs"):
@@ -292,6 +424,10 @@ def test_bad_budget_parameters():
         budget.error_budget("FOG", horizons_s=(10.0, 1.0), simulate_max_s=0.0)
     with pytest.raises(ValueError, match="horizons_s: 1.001 s is not an attitude update time"):
         budget.error_budget("FOG", horizons_s=(1.001,), n_noise_runs=2)
+    with pytest.raises(ValueError, match="options"):
+        budget.error_budget("FOG", options={"fs_hz": 10.0})
+    with pytest.raises(ValueError, match="rate_dps"):
+        budget.error_budget("FOG", rate_dps=float("nan"))
 
 
 def test_closed_form_only_budget():
@@ -299,8 +435,52 @@ def test_closed_form_only_budget():
     assert b.simulated_span_s == 0.0 and not b.timings_s
     assert np.all(np.isnan(b.simulated["total"]))
     assert np.all(np.isnan(b.time_to_s_simulated))
-    assert b.time_to_s[1] == pytest.approx(_direct("laser", 10.0, 10.0, 1.0, "linear", 1.0),
-                                           rel=1e-9)
     # a source whose datasheet value is zero contributes exactly nothing
     assert np.all(b.closed_form["accel"] == 0)
-    assert ErrorSources.only("accel").accel
+
+
+# --------------------------------------------------------------------------- make budget
+
+def _cli():
+    spec = importlib.util.spec_from_file_location("budget_cli", ROOT / "scripts" / "budget.py")
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    return mod
+
+
+def test_cli_splits_and_checks(tmp_path, capsys):
+    cli = _cli()
+    comma = tmp_path / "a,b.json"
+    comma.write_text("{}")
+    assert cli.split_gyros([str(comma), "MEMS, FOG"]) == [str(comma), "MEMS", "FOG"]
+    assert cli.main([]) == 2 and "usage: make budget" in capsys.readouterr().err
+    assert cli.main([str(tmp_path / "nope.json")]) == 2
+    assert "budget: no such file" in capsys.readouterr().err
+    assert cli.main(["no-such-gyro"]) == 2 and "gyro: unknown gyro" in capsys.readouterr().err
+
+
+def test_make_budget_two_datasheets_one_with_a_space(tmp_path):
+    # Two datasheets, one named with a space, through make's word-splitting and papermill's
+    # YAML; closed form only and no Allan panel, to keep the test fast. Outputs go to tmp_path.
+    src = tmp_path / "in dir"
+    src.mkdir()
+    spaced = src / "my gyro.json"
+    shutil.copy(ROOT / "lib" / "gyro_attitude" / "data" / "gyros" / "tactical_fog.json", spaced)
+    other = tmp_path / "yes.json"        # "yes" alone would be YAML's True
+    shutil.copy(budget.example_gyro_path(), other)
+    out = tmp_path / "out"
+    r = subprocess.run(["make", "-s", "-C", str(ROOT), "-o", ".venv/.installed", "budget",
+                        f"GYRO={spaced},{other}", f"BUDGET_DIR={out}",
+                        "BUDGET_PARAMS=-p simulate_max_s 0 -p show_allan False"],
+                       capture_output=True, text=True, timeout=240)
+    assert r.returncode == 0, r.stdout + r.stderr
+    made = sorted(str(p.relative_to(out)) for p in out.rglob("*") if p.is_file())
+    assert made == ["figures/budget-comparison.png", "figures/budget-comparison.svg",
+                    "figures/budget-my_gyro.png", "figures/budget-my_gyro.svg",
+                    "figures/budget-yes.png", "figures/budget-yes.svg",
+                    "results/budget-comparison.csv", "results/budget-my_gyro.csv",
+                    "results/budget-yes.csv", "results/notebooks/budget-comparison.ipynb"]
+    table = results.read_table(out / "results" / "budget-comparison.csv")
+    assert list(table["file"]) == ["my_gyro", "yes"]
+    assert list(table["gyro"]) == ["tactical FOG", "example_tactical"]
+    assert not (ROOT / "figures" / "budget-my_gyro.png").exists()

@@ -1,122 +1,193 @@
-"""The noise model checked by Allan deviation (issue 5), as IEEE practice reads a gyro.
+"""The gyro model at rest, read by Allan deviation as IEEE Std 952 reads a gyro.
 
 IEEE Std 952-1997 (single-axis interferometric fiber optic gyros), Annex C "Allan variance
-method", and IEEE Std 1431-2004 (Coriolis vibratory gyros) identify a gyro's noise terms from the
-Allan deviation (ADEV) of its output recorded at rest: white rate noise, whose coefficient is the
-angle random walk N, shows as a slope of -1/2 on a log-log plot, and N is read off that line at
-tau = 1 s (sigma(tau) = N / sqrt(tau)); bias instability shows as a flat floor of height
-sqrt(2 ln 2 / pi) B_inst = 0.664 B_inst; rate random walk as a slope of +1/2.
+method", and IEEE Std 1431-2004 identify a gyro's noise terms from the Allan deviation (ADEV) of
+its output recorded at rest. Each term has its own power law (Annex C, Table C.1):
 
-Here the gyro model of Eq. 1 (sensors.measure) is put through the same procedure: a stationary
-record (zero true rate, zero acceleration) is generated, its overlapping ADEV computed with
-allantools (Riley & Howe, NIST SP 1065, eq. 11), and N read back and compared with Table 1.
+    angle random walk    sigma(tau) = N / sqrt(tau)              slope -1/2, N = sigma(1 s)
+    bias instability     sigma(tau) = sqrt(2 ln 2 / pi) B_f      flat floor, 0.664 B_f
+    rate random walk     sigma(tau) = K sqrt(tau / 3)            slope +1/2, K = sigma(3 s)
 
-What the model can and cannot show. Eq. 1's bias B is a constant. A constant rate integrates to a
-linear angle ramp, which the second difference x[n+2m] - 2 x[n+m] + x[n] of the Allan variance
-annihilates: a constant bias does not appear in the ADEV at all (``bias_invisibility`` computes
-this, by two routes). Eq. 1 has no bias instability, so with its constant bias and white noise
-the ADEV follows the -1/2 line down indefinitely. ``bias_floor_reference_dps`` gives the height
-at which a bias-instability floor equal to the datasheet bias would sit, as a reference only.
+and the Allan variances of independent terms add. Here the gyro model (sensors.measure) is put
+through the same procedure: a stationary record (zero true rate, zero acceleration) is
+generated, its overlapping ADEV computed with allantools (Riley & Howe, NIST SP 1065, eq. 11),
+and the coefficients of the terms the gyro has are read back and compared with its datasheet.
+Table 1's gyros have white rate noise only (N); a datasheet gyro can have all three.
 
-Statistics. Confidence intervals use the equivalent degrees of freedom (edf) of the overlapping
-estimate by Greenhall's algorithm (allantools.edf_greenhall; Greenhall & Riley 2003) for white
-rate noise (alpha = 0, the model's noise type, known here rather than identified) and the
-chi-square interval of NIST SP 1065 eq. 45 (allantools.confidence_interval). The relative
-standard deviation of ln ADEV is 1/sqrt(2 edf) (for white rate noise edf ~ 1.5 T / tau, Lesage &
-Audoin 1973).
+Reading the coefficients. The slopes are fixed; only the heights are fitted. The model ADEV is
+    sigma^2(tau) = N^2 s_N(tau) + B_f^2 s_B(tau) + K^2 s_K(tau)
+with the shapes s_N = 1 / tau, s_K = tau / 3 and s_B the Allan variance per unit B_f^2 of the
+Gauss-Markov sum that sensors.measure uses for the bias instability (sensors.gauss_markov_avar,
+flat at 0.664^2 to within sensors.flicker_adev_ripple over Conventions.flicker_tau_range_s).
+The heights are fitted by weighted least squares on ln sigma^2 over the averaging times of the
+window: for one term (N alone) this is the weighted mean of ln sigma + 1/2 ln tau, i.e. the
+-1/2 line read at tau = 1 s; with several terms the fit separates them, and each coefficient is
+still the height of its own line: N at 1 s, the floor over 0.664, K at 3 s.
 
-Units: SI inside; rates in deg/s and densities in (deg/s)/sqrt(Hz) at the boundary, with the unit
-in the name.
+Statistics. The estimate at each tau has Greenhall's equivalent degrees of freedom nu
+(allantools.edf_greenhall; Greenhall & Riley 2003) for the noise type that dominates there (the
+model's types are known here, not identified: alpha = 0 white rate noise, -1 flicker rate noise,
+-2 random-walk rate noise). Under the chi-square model of NIST SP 1065 (eq. 45), ln of the
+estimated Allan variance has mean ln sigma^2 + psi(nu/2) - ln(nu/2) and variance psi'(nu/2)
+(digamma and trigamma; about -1/nu and 2/nu): the fit removes that mean offset (which matters
+at the long averaging times of the rate random walk, where nu is small) and weights each point
+by the inverse of that variance. A read-back coefficient is then, to first order, a linear
+combination sum_i a_i ln sigma_i^2 of correlated estimates; Minkowski's inequality bounds its
+standard deviation by sum_i |a_i| sd_i whatever the correlation, and the tolerance of each
+coefficient is three times that bound: derived from the record's length and sample rate, not
+chosen.
+
+The constant bias. Eq. 1's bias B is a constant. A constant rate integrates to a linear angle
+ramp, which the second difference x[n+2m] - 2 x[n+m] + x[n] of the Allan variance annihilates:
+a constant bias does not appear in the ADEV at all, and no quantity of the ADEV is derived from
+it. ``bias_invisibility`` computes this, by two routes.
+
+Units: SI inside; rates in deg/s, N in (deg/s)/sqrt(Hz), B_f in deg/s and K in (deg/s)/sqrt(s)
+at the boundary, with the unit in the name.
 
 API
 ---
-BIAS_INSTABILITY_FACTOR, ONE_SIGMA_CI, THREE_SIGMA_CI, DEFAULT_TAU_RANGE_S, DEFAULT_SOURCES
-    Constants: the flicker-floor factor 0.664, confidence levels, the -1/2 fit window, and the
-    error sources of a stationary record (bias + noise).
+TERMS, TERM_SOURCES, TERM_SLOPES, TERM_ALPHAS, TERM_UNITS, READ_TAU_S
+    The three noise terms: their error source, ADEV slope, noise type, unit, reading tau.
+BIAS_INSTABILITY_FACTOR, ONE_SIGMA_CI, THREE_SIGMA_CI, ARW_TAU_RANGE_S, DEFAULT_SOURCES
+    0.664, confidence levels, the window of the -1/2 line for white noise alone, and the error
+    sources of a stationary record.
 stationary_output
     The gyro's output at rest, deg/s, shape (n_samples,) or (n_samples, 3).
 log_taus
     Averaging times about 10 per decade, whole multiples of 1/fs, including tau = 1 s.
 AdevCurve, overlapping_adev
     Overlapping ADEV of a rate record (allantools.oadev, data_type="freq"), with edf and CI.
-noise_density_from_adev, readback_sigma_bound
-    N from the -1/2 line at tau = 1 s (slope fixed), and a bound on its relative std.
+expected_coefficients, term_avar_shapes, model_adev_dps, dominant_alphas, term_shares
+    What the datasheet says each term is; the terms' Allan-variance shapes; their sum; the
+    noise type and each term's share at each tau.
+VISIBLE_SHARE, record_for
+    When a term counts as shown; a record length and rate that show every term that can be.
+ln_avar_offset, ln_avar_sd
+    Mean offset and standard deviation of ln(estimated AVAR) for nu degrees of freedom.
+TermFit, fit_terms
+    The coefficients read back from an ADEV, with the bound on each one's relative std.
 adev_slope, slope_sigma_bound
     The log-log slope over a window (free fit), and a bound on its std.
-readback_tolerance
-    Relative tolerance for the read-back: the chi-square CI of ADEV(tau = 1 s) for the record.
-convention_factor, expected_noise_density_dps_per_rtHz
-    What the read-back should be under a noise convention: N times sigma / (N sqrt(fs)).
-bias_floor_reference_dps, floor_crossing_tau_s, bias_invisibility
-    The constant bias: where a bias-instability floor of that size would sit, where the -1/2 line
-    crosses it, and the computed proof that the constant cancels.
-GyroCheck, check_gyro
-    The whole check for one gyro.
-check_rows, check_markdown
-    Result rows (quantity, value, unit) and the computed "what we see" text.
-plot_adev
-    The log-log ADEV figure of several gyros in the house style.
+convention_factor
+    Read-back N / Table 1's N under a noise convention (and the scale factor).
+BiasInvisibility, bias_invisibility
+    The computed proof that the constant bias cancels.
+TermReadback, GyroCheck, check_gyro
+    The whole check of one gyro: every term read back within its tolerance.
 """
 
 from __future__ import annotations
 
+import dataclasses
 import math
-from dataclasses import dataclass, field
-from typing import Iterable, Mapping, Sequence
+from dataclasses import dataclass
+from typing import Mapping
 
-import allantools
 import numpy as np
 
-from .experiment import n_samples
-from .sensors import (Conventions, ErrorSources, GyroSpec, _check_open_unit, _check_positive,
-                      bias_rps, measure, noise_sigma_rps, resolve_gyro, scale_factor_error)
+from ._validate import check_count, check_open_unit, check_positive, grid_index
+from .experiment import SimOptions, n_samples
+from .sensors import (FLICKER_ADEV_FACTOR, Conventions, ErrorSources, GyroSpec, bias_rps,
+                      flicker_gm_terms, gauss_markov_avar, measure, noise_sigma_rps,
+                      resolve_gyro, scale_factor_error)
 from .units import DEG, RAD
 
+def _allantools():
+    """allantools, imported on first use (with scipy.stats it costs about a second)."""
+    import allantools
+    return allantools
+
+
+def _special():
+    from scipy import special
+    return special
+
+
 __all__ = [
-    "BIAS_INSTABILITY_FACTOR", "ONE_SIGMA_CI", "THREE_SIGMA_CI", "DEFAULT_TAU_RANGE_S",
+    "TERMS", "TERM_SOURCES", "TERM_SLOPES", "TERM_ALPHAS", "TERM_UNITS", "READ_TAU_S",
+    "BIAS_INSTABILITY_FACTOR", "ONE_SIGMA_CI", "THREE_SIGMA_CI", "ARW_TAU_RANGE_S",
     "DEFAULT_SOURCES", "stationary_output", "log_taus", "AdevCurve", "overlapping_adev",
-    "noise_density_from_adev", "readback_sigma_bound", "adev_slope", "slope_sigma_bound",
-    "readback_tolerance", "convention_factor", "expected_noise_density_dps_per_rtHz",
-    "bias_floor_reference_dps", "floor_crossing_tau_s", "bias_invisibility", "GyroCheck",
-    "check_gyro", "check_rows", "check_markdown", "plot_adev",
+    "expected_coefficients", "term_avar_shapes", "model_adev_dps", "dominant_alphas",
+    "term_shares", "VISIBLE_SHARE", "record_for",
+    "ln_avar_offset", "ln_avar_sd", "TermFit", "fit_terms", "adev_slope", "slope_sigma_bound",
+    "convention_factor", "BiasInvisibility", "bias_invisibility", "TermReadback", "GyroCheck",
+    "check_gyro",
 ]
 
-# IEEE 952-1997 Annex C: flicker rate noise of coefficient B gives a flat ADEV of
-# B * sqrt(2 ln 2 / pi) for tau well above 1 / f_cutoff.
-BIAS_INSTABILITY_FACTOR = math.sqrt(2.0 * math.log(2.0) / math.pi)
+TERMS = ("angle_random_walk", "bias_instability", "rate_random_walk")
+# the error source (sensors.ErrorSources field) that produces each term
+TERM_SOURCES = {"angle_random_walk": "noise", "bias_instability": "bias_instability",
+                "rate_random_walk": "rate_random_walk"}
+TERM_SLOPES = {"angle_random_walk": -0.5, "bias_instability": 0.0, "rate_random_walk": 0.5}
+# frequency-PSD exponent alpha of each term's noise type (NIST SP 1065 Table 5)
+TERM_ALPHAS = {"angle_random_walk": 0, "bias_instability": -1, "rate_random_walk": -2}
+TERM_UNITS = {"angle_random_walk": "(deg/s)/sqrt(Hz)", "bias_instability": "deg/s",
+              "rate_random_walk": "(deg/s)/sqrt(s)"}
+# where IEEE 952 reads each line: N = sigma(1 s), K = sigma(3 s); the floor has no tau
+READ_TAU_S = {"angle_random_walk": 1.0, "bias_instability": float("nan"),
+              "rate_random_walk": 3.0}
+# IEEE 952-1997 Annex C: flicker rate noise of coefficient B_f gives a flat ADEV of
+# B_f sqrt(2 ln 2 / pi) (the same constant as the model's, sensors.FLICKER_ADEV_FACTOR)
+BIAS_INSTABILITY_FACTOR = FLICKER_ADEV_FACTOR
 ONE_SIGMA_CI = math.erf(1.0 / math.sqrt(2.0))      # 0.6827
 THREE_SIGMA_CI = math.erf(3.0 / math.sqrt(2.0))    # 0.9973
-# Read N from one decade either side of tau = 1 s: IEEE practice reads the -1/2 line at 1 s.
-DEFAULT_TAU_RANGE_S = (0.1, 10.0)
-DEFAULT_SOURCES = ErrorSources.only("bias", "noise")
+# White noise alone: N read from one decade either side of tau = 1 s.
+ARW_TAU_RANGE_S = (0.1, 10.0)
+# A gyro at rest: the bias (to show it is invisible) and every random term; acceleration and
+# scale factor are irrelevant or off at rest.
+DEFAULT_SOURCES = ErrorSources.only("bias", "noise", "rate_random_walk", "bias_instability")
+# A term is shown by the ADEV where it carries most of the Allan variance.
+VISIBLE_SHARE = 0.5
 # Stable32's "stop ratio" for the overlapping ADEV: the longest tau is a quarter of the record.
 _MAX_FRACTION = 0.25
-_WHITE_RATE_ALPHA = 0   # frequency-PSD exponent of white rate ("white FM") noise
+# The multi-term fit starts at 10 samples (or 0.1 s if longer): below that the sampled
+# processes depart from their continuous ADEV shapes, and white noise dominates there anyway.
+_MIN_SAMPLES_IN_FIT = 10
 
 
 # --------------------------------------------------------------------------- the record
 
-def stationary_output(gyro: "str | GyroSpec | Mapping", duration_s: float, fs_hz: float,
-                      conventions: Conventions = Conventions(), seed: "int | None" = 0,
+def _check_sources(sources) -> ErrorSources:
+    if not isinstance(sources, ErrorSources):
+        raise ValueError(f"sources: must be a sensors.ErrorSources, got {type(sources).__name__}")
+    return sources
+
+
+def _check_options(options) -> SimOptions:
+    if not isinstance(options, SimOptions):
+        raise ValueError(f"options: must be an experiment.SimOptions, got "
+                         f"{type(options).__name__}")
+    return options
+
+
+def _check_axis(axis, allow_none: bool = False):
+    if (axis is None and allow_none) or (not isinstance(axis, bool) and axis in (0, 1, 2)):
+        return axis
+    raise ValueError(f"axis: must be 0, 1, 2{' or None' if allow_none else ''}, got {axis!r}")
+
+
+def stationary_output(gyro: "str | GyroSpec | Mapping", duration_s: float,
                       sources: ErrorSources = DEFAULT_SOURCES,
-                      axis: "int | None" = 0) -> np.ndarray:
+                      options: SimOptions = SimOptions(), axis: "int | None" = 0,
+                      rng: "int | np.random.Generator | np.random.SeedSequence | None" = None
+                      ) -> np.ndarray:
     """The gyro's output at rest: zero true rate, zero acceleration, through sensors.measure.
 
     Parameters
     ----------
     gyro : str, GyroSpec or mapping
-        A Table 1 name ("MEMS", "FOG", "laser") or a custom spec.
+        A Table 1 name ("MEMS", "FOG", "laser"), a shipped datasheet, a path or a spec.
     duration_s : float
-        Record length, s; duration_s * fs_hz must be a whole number of samples.
-    fs_hz : float
-        Sample rate, Hz.
-    conventions : sensors.Conventions
-    seed : int
-        Noise seed (required when ``sources.noise`` is on).
+        Record length, s; duration_s * options.fs_hz must be a whole number of samples.
     sources : sensors.ErrorSources
-        Default bias + noise (acceleration and scale factor are irrelevant or off at rest).
+        Default: the bias and every random term.
+    options : experiment.SimOptions
+        Its fs_hz, conventions and seed are used.
     axis : {0, 1, 2} or None
         The axis returned (0 roll); None returns all three.
+    rng : int, Generator or SeedSequence, optional
+        Overrides options.seed.
 
     Returns
     -------
@@ -124,18 +195,13 @@ def stationary_output(gyro: "str | GyroSpec | Mapping", duration_s: float, fs_hz
         Output rate, deg/s.
     """
     spec = resolve_gyro(gyro)
-    n = n_samples(duration_s, fs_hz)
-    if axis is not None and axis not in (0, 1, 2):
-        raise ValueError(f"axis: must be 0, 1, 2 or None, got {axis!r}")
-    if not isinstance(sources, ErrorSources):
-        raise ValueError(f"sources: must be a sensors.ErrorSources, got {type(sources).__name__}")
-    if not isinstance(conventions, Conventions):
-        raise ValueError(f"conventions: must be a sensors.Conventions, got "
-                         f"{type(conventions).__name__}")
-    if sources.noise and seed is None:
-        raise ValueError("seed: an integer seed is needed when the noise source is on")
-    out_rps = measure(spec, np.zeros((n, 3)), 0.0, fs_hz, sources=sources,
-                      conventions=conventions, rng=seed)
+    options = _check_options(options)
+    sources = _check_sources(sources)
+    axis = _check_axis(axis, allow_none=True)
+    n = n_samples(duration_s, options.fs_hz)
+    out_rps = measure(spec, np.zeros((n, 3)), 0.0, options.fs_hz, sources=sources,
+                      conventions=options.conventions,
+                      rng=options.seed if rng is None else rng)
     out_dps = out_rps * RAD
     return out_dps if axis is None else out_dps[:, axis]
 
@@ -146,7 +212,8 @@ def log_taus(duration_s: float, fs_hz: float, per_decade: int = 10,
 
     tau_k = 10**(k / per_decade) s rounded to a whole number m of samples (m >= 1), up to
     ``max_fraction`` of the record (default 1/4, Stable32's stop ratio for the overlapping ADEV),
-    duplicates removed.
+    duplicates removed. (K is read from the fitted +1/2 line at 3 s, so 3 s need not be a
+    point of the grid.)
 
     Returns
     -------
@@ -154,9 +221,9 @@ def log_taus(duration_s: float, fs_hz: float, per_decade: int = 10,
         m / fs_hz for the distinct m, increasing.
     """
     n = n_samples(duration_s, fs_hz)
-    if not isinstance(per_decade, (int, np.integer)) or per_decade < 1:
-        raise ValueError(f"per_decade: must be a positive integer, got {per_decade!r}")
-    if not (np.isfinite(max_fraction) and 0 < max_fraction < 0.5):
+    check_count("per_decade", per_decade)
+    check_open_unit("max_fraction", max_fraction)
+    if max_fraction >= 0.5:
         raise ValueError(f"max_fraction: must be in (0, 0.5), got {max_fraction!r}")
     t_lo, t_hi = 1.0 / fs_hz, max_fraction * n / fs_hz
     if t_hi < t_lo:
@@ -181,12 +248,13 @@ class AdevCurve:
     adev_dps : ndarray, shape (n_taus,) or (n_taus, n_columns)
         Overlapping ADEV, deg/s (one column per input column).
     edf : ndarray, shape (n_taus,)
-        Equivalent degrees of freedom (Greenhall, overlapping, for noise type ``alpha``).
+        Equivalent degrees of freedom (Greenhall, overlapping, for the noise type ``alpha``).
     ci_low_dps, ci_high_dps : ndarray, the shape of adev_dps
         Chi-square confidence interval at level ``ci`` (NIST SP 1065 eq. 45).
     ci : float
-    alpha : int
-        Frequency-PSD exponent assumed for the edf (0: white rate noise).
+    alpha : ndarray of int, shape (n_taus,)
+        Frequency-PSD exponent assumed for the edf at each tau (0 white rate noise, -1 flicker
+        rate noise, -2 random-walk rate noise).
     n_samples : int
     fs_hz : float
     """
@@ -197,16 +265,13 @@ class AdevCurve:
     ci_low_dps: np.ndarray
     ci_high_dps: np.ndarray
     ci: float
-    alpha: int
+    alpha: np.ndarray
     n_samples: int
     fs_hz: float
 
     def index(self, tau_s: float) -> int:
-        """Index of ``tau_s`` in taus_s (must be on the grid, to 1e-9 relative)."""
-        i = int(np.argmin(np.abs(self.taus_s - tau_s)))
-        if abs(self.taus_s[i] - tau_s) > 1e-9 * tau_s:
-            raise ValueError(f"tau_s: {tau_s!r} s is not one of the curve's averaging times")
-        return i
+        """Index of ``tau_s`` in taus_s (must be on the grid)."""
+        return grid_index(self.taus_s, tau_s, "tau_s", "averaging time of the curve")
 
 
 def _as_rate(rate_dps) -> np.ndarray:
@@ -217,10 +282,6 @@ def _as_rate(rate_dps) -> np.ndarray:
     if not np.all(np.isfinite(r)):
         raise ValueError("rate_dps: must be finite")
     return r
-
-
-def _check_ci(ci) -> float:
-    return _check_open_unit("ci", ci)
 
 
 def _averaging_factors(taus_s, fs_hz: float, n: int) -> np.ndarray:
@@ -238,15 +299,25 @@ def _averaging_factors(taus_s, fs_hz: float, n: int) -> np.ndarray:
     return m.astype(int)
 
 
+def _alphas(alpha, n_taus: int) -> np.ndarray:
+    a = np.broadcast_to(np.asarray(alpha), (n_taus,)) if np.ndim(alpha) == 0 \
+        else np.asarray(alpha)
+    if a.shape != (n_taus,) or not all(not isinstance(v, bool) and v in (-2, -1, 0, 1, 2)
+                                       for v in a.tolist()):
+        raise ValueError(f"alpha: must be an integer noise type in -2..2, or one per averaging "
+                         f"time ({n_taus}), got {alpha!r}")
+    return a.astype(int)
+
+
 def overlapping_adev(rate_dps, fs_hz: float, taus_s=None, ci: float = ONE_SIGMA_CI,
-                     alpha: int = _WHITE_RATE_ALPHA) -> AdevCurve:
+                     alpha=0) -> AdevCurve:
     """Overlapping Allan deviation of a rate record, with edf and confidence interval.
 
     Wraps ``allantools.oadev(..., data_type="freq")`` column by column (the rate plays the part
     of the fractional frequency: ADEV is linear in the data, so the unit passes through).
-    Note that allantools subtracts the record's mean before integrating (for precision), so a
-    constant offset is removed here by construction; ``bias_invisibility`` shows by a second
-    route, with the offset kept, that it would cancel anyway.
+    allantools subtracts the record's mean before integrating (for precision), so a constant
+    offset is removed here by construction; ``bias_invisibility`` shows by a second route, with
+    the offset kept, that it would cancel anyway.
 
     Parameters
     ----------
@@ -259,50 +330,253 @@ def overlapping_adev(rate_dps, fs_hz: float, taus_s=None, ci: float = ONE_SIGMA_
         Default ``log_taus`` of the record.
     ci : float
         Confidence level of the interval (default one sigma, 0.683).
-    alpha : int
-        Noise type for the edf, the exponent of the frequency PSD (0 white rate noise).
+    alpha : int or array_like of int, shape (n_taus,)
+        Noise type for the edf at each tau, the exponent of the frequency PSD (0 white rate
+        noise, -1 flicker, -2 random walk; see dominant_alphas).
 
     Returns
     -------
     AdevCurve
     """
     r = _as_rate(rate_dps)
-    _check_positive("fs_hz", fs_hz)
-    ci = _check_ci(ci)
-    if alpha not in (-2, -1, 0, 1, 2):
-        raise ValueError(f"alpha: must be an integer noise type in -2..2, got {alpha!r}")
+    check_positive("fs_hz", fs_hz)
+    ci = check_open_unit("ci", ci)
     n = r.shape[0]
     if taus_s is None:
         taus_s = log_taus(n / fs_hz, fs_hz)
     m = _averaging_factors(taus_s, fs_hz, n)
+    alphas = _alphas(alpha, m.size)
     taus = m / fs_hz
+    at = _allantools()
     cols = r.reshape(n, -1) * DEG
     adev = np.empty((m.size, cols.shape[1]))
     for j in range(cols.shape[1]):
-        t_out, dev, _, _ = allantools.oadev(cols[:, j], rate=fs_hz, data_type="freq", taus=taus)
+        t_out, dev, _, _ = at.oadev(cols[:, j], rate=fs_hz, data_type="freq", taus=taus)
         if t_out.shape != taus.shape or not np.allclose(t_out, taus, rtol=1e-12):
             raise RuntimeError("allantools.oadev returned other averaging times than asked for")
         adev[:, j] = dev
     # n rate samples integrate to n + 1 phase (angle) samples
-    edf = np.array([allantools.edf_greenhall(alpha=alpha, d=2, m=int(mj), N=n + 1,
-                                             overlapping=True) for mj in m])
-    lo_f, hi_f = np.array([allantools.confidence_interval(1.0, e, ci=ci) for e in edf]).T
+    edf = np.array([at.edf_greenhall(alpha=int(a), d=2, m=int(mj), N=n + 1,
+                                     overlapping=True) for a, mj in zip(alphas, m)],
+                   dtype=float)
+    lo_f, hi_f = np.array([at.confidence_interval(1.0, e, ci=ci) for e in edf]).T
     adev_dps = adev * RAD
     if r.ndim == 1:
         adev_dps = adev_dps[:, 0]
     shape = (-1,) + (1,) * (adev_dps.ndim - 1)
     return AdevCurve(taus_s=taus, adev_dps=adev_dps, edf=edf,
                      ci_low_dps=adev_dps * lo_f.reshape(shape),
-                     ci_high_dps=adev_dps * hi_f.reshape(shape), ci=ci, alpha=int(alpha),
+                     ci_high_dps=adev_dps * hi_f.reshape(shape), ci=ci, alpha=alphas,
                      n_samples=n, fs_hz=float(fs_hz))
+
+
+# --------------------------------------------------------------------------- the model's terms
+
+def convention_factor(gyro: "str | GyroSpec | Mapping", fs_hz: float,
+                      conventions: Conventions = Conventions(),
+                      sources: ErrorSources = DEFAULT_SOURCES) -> float:
+    """Read-back N / datasheet N under a noise convention (and the scale factor).
+
+    ADEV(1 s) of discrete white noise of per-sample std sigma at rate fs is sigma / sqrt(fs), so
+    the read-back is N x sigma / (N sqrt(fs)) x (1 + dK/K if the scale-factor error is on):
+    1 for "sqrt_fs", 1/sqrt(2) for "sqrt_half_fs", sqrt(BW/fs) for "sqrt_bandwidth",
+    1/sqrt(fs) (fs in Hz) for "density_as_sigma"; 0 when the noise is off. A band limit
+    (``conventions.bandlimit``) changes the ADEV only at tau of the order of 1/(2 pi BW), not at
+    1 s, and is ignored here.
+    """
+    spec = resolve_gyro(gyro)
+    check_positive("fs_hz", fs_hz)
+    sources = _check_sources(sources)
+    if not sources.noise or spec.noise_density_dps_per_rtHz == 0:
+        return 0.0
+    f = noise_sigma_rps(spec, fs_hz, conventions) / (
+        spec.noise_density_dps_per_rtHz * DEG * math.sqrt(fs_hz))
+    if sources.scale_factor:
+        f *= 1.0 + scale_factor_error(spec, conventions)
+    return float(f)
+
+
+def _datasheet_coefficients(spec: GyroSpec) -> dict:
+    return {"angle_random_walk": spec.noise_density_dps_per_rtHz,
+            "bias_instability": spec.bias_instability_dps,
+            "rate_random_walk": spec.rate_random_walk_dps_per_rts}
+
+
+def expected_coefficients(gyro: "str | GyroSpec | Mapping", fs_hz: float,
+                          conventions: Conventions = Conventions(),
+                          sources: ErrorSources = DEFAULT_SOURCES) -> dict[str, float]:
+    """The coefficient of each term present in the record, as the ADEV should show it.
+
+    N times ``convention_factor``; B_f and K from the datasheet, times 1 + dK/K when the
+    scale-factor error is on. A term whose source is off or whose coefficient is zero is left
+    out (the ADEV cannot show it).
+
+    Returns
+    -------
+    dict term -> float, in TERM_UNITS, in the order of TERMS.
+    """
+    spec = resolve_gyro(gyro)
+    sources = _check_sources(sources)
+    k = 1.0 + scale_factor_error(spec, conventions) if sources.scale_factor else 1.0
+    sheet = _datasheet_coefficients(spec)
+    out = {}
+    for term in TERMS:
+        if not getattr(sources, TERM_SOURCES[term]) or sheet[term] == 0:
+            continue
+        out[term] = (sheet[term] * convention_factor(spec, fs_hz, conventions, sources)
+                     if term == "angle_random_walk" else sheet[term] * k)
+    return out
+
+
+def _taus(taus_s) -> np.ndarray:
+    t = np.asarray(taus_s, dtype=float)
+    if t.ndim != 1 or t.size == 0 or not np.all(np.isfinite(t)) or np.any(t <= 0):
+        raise ValueError("taus_s: must be a non-empty 1-D array of positive averaging times")
+    return t
+
+
+def term_avar_shapes(gyro: "str | GyroSpec | Mapping", taus_s, terms=TERMS,
+                     conventions: Conventions = Conventions()) -> dict[str, np.ndarray]:
+    """Allan variance of each term per unit coefficient squared, at the averaging times.
+
+    s_N(tau) = 1 / tau, s_K(tau) = tau / 3 (IEEE 952 Annex C), and s_B(tau) the Allan variance
+    per unit B_f^2 of the Gauss-Markov sum of sensors.flicker_gm_terms (flat at 0.664^2 over
+    conventions.flicker_tau_range_s). sigma^2(tau) = sum_term coefficient^2 s_term(tau).
+
+    Parameters
+    ----------
+    gyro : spec (only its flicker design matters, through conventions)
+    taus_s : array_like, shape (n_taus,)
+    terms : sequence of TERMS
+    conventions : Conventions
+
+    Returns
+    -------
+    dict term -> ndarray, shape (n_taus,), s (ARW), 1 (BI), s (RRW) per coefficient unit.
+    """
+    spec = resolve_gyro(gyro)
+    t = _taus(taus_s)
+    out = {}
+    for term in terms:
+        if term == "angle_random_walk":
+            out[term] = 1.0 / t
+        elif term == "rate_random_walk":
+            out[term] = t / 3.0
+        elif term == "bias_instability":
+            unit = dataclasses.replace(spec, bias_instability_dps=1.0)
+            corr, sig = flicker_gm_terms(unit, conventions)
+            sig_dps = np.asarray(sig) * RAD
+            out[term] = sum(s * s * gauss_markov_avar(t, c) for c, s in zip(corr, sig_dps))
+        else:
+            raise ValueError(f"terms: unknown term {term!r}; allowed: {', '.join(TERMS)}")
+    return out
+
+
+def model_adev_dps(shapes: Mapping[str, np.ndarray],
+                   coefficients: Mapping[str, float]) -> np.ndarray:
+    """sqrt(sum over the terms of ``coefficients`` of coefficient^2 shape), deg/s, (n_taus,)."""
+    return np.sqrt(sum(float(c) ** 2 * np.asarray(shapes[t], dtype=float)
+                       for t, c in coefficients.items()))
+
+
+def dominant_alphas(shapes: Mapping[str, np.ndarray],
+                    coefficients: Mapping[str, float]) -> np.ndarray:
+    """At each tau, the noise type (TERM_ALPHAS) of the term with the largest Allan variance.
+
+    Returns
+    -------
+    ndarray of int, shape (n_taus,); 0 (white rate noise) if there is no term.
+    """
+    if not coefficients:
+        n = len(next(iter(shapes.values()))) if shapes else 0
+        return np.zeros(n, dtype=int)
+    terms = list(coefficients)
+    parts = np.stack([float(coefficients[t]) ** 2 * np.asarray(shapes[t], dtype=float)
+                      for t in terms])
+    return np.array([TERM_ALPHAS[terms[i]] for i in np.argmax(parts, axis=0)], dtype=int)
+
+
+def term_shares(shapes: Mapping[str, np.ndarray],
+                coefficients: Mapping[str, float]) -> dict[str, np.ndarray]:
+    """Each term's share of the model's Allan variance at each tau (they add to 1).
+
+    Returns
+    -------
+    dict term -> ndarray, shape (n_taus,)
+    """
+    parts = {t: float(c) ** 2 * np.asarray(shapes[t], dtype=float)
+             for t, c in coefficients.items()}
+    total = sum(parts.values())
+    return {t: v / total for t, v in parts.items()}
+
+
+_FS_LADDER_HZ = tuple(m * 10.0 ** k for k in range(0, 3) for m in (1.0, 2.0, 5.0))
+# the rate random walk is shown over 1.5 decades of its +1/2 slope
+_RRW_DECADES_FACTOR = 10.0 ** 1.5
+
+
+def record_for(gyro: "str | GyroSpec | Mapping", conventions: Conventions = Conventions(),
+               sources: ErrorSources = DEFAULT_SOURCES, max_samples: int = 2_000_000,
+               min_duration_s: float = 3600.0, max_fs_hz: float = 100.0) -> tuple:
+    """Length and sample rate of a record at rest whose ADEV shows every term it can.
+
+    From the expected model (expected_coefficients, term_avar_shapes on 1e-2 .. 1e9 s): the
+    longest averaging time needed is one decade above 1 s for white noise, the top of
+    conventions.flicker_tau_range_s (or ten times the first tau at which it dominates, if
+    later) for a bias instability that dominates somewhere, and 10^1.5 = 32 times the first tau
+    at which the rate random walk dominates (1.5 decades of its +1/2 slope). The record is four
+    times that (the longest tau is a quarter of it), at least ``min_duration_s``, at the
+    highest rate of the 1-2-5 ladder from 1 Hz (so that tau = 1 s is on the grid) up to
+    ``max_fs_hz`` that keeps it within ``max_samples`` (the record is cut to max_samples at
+    1 Hz if it must be).
+
+    Returns
+    -------
+    (duration_s, fs_hz) : (float, float), duration_s * fs_hz a whole number of samples.
+    """
+    spec = resolve_gyro(gyro)
+    max_samples = check_count("max_samples", max_samples, minimum=100)
+    check_positive("min_duration_s", min_duration_s)
+    check_positive("max_fs_hz", max_fs_hz)
+    coefs = expected_coefficients(spec, max_fs_hz, conventions, sources)
+    tau_hi = ARW_TAU_RANGE_S[1]
+    if coefs:
+        taus = np.geomspace(1e-2, 1e9, 1101)
+        shapes = term_avar_shapes(spec, taus, list(coefs), conventions)
+        share = term_shares(shapes, coefs)
+        for term in coefs:
+            dom = np.nonzero(share[term] > VISIBLE_SHARE)[0]
+            if term == "angle_random_walk" or dom.size == 0:
+                continue
+            first = float(taus[dom[0]])
+            if term == "bias_instability":
+                tau_hi = max(tau_hi, conventions.flicker_tau_range_s[1], 10.0 * first)
+            else:
+                tau_hi = max(tau_hi, _RRW_DECADES_FACTOR * first)
+    duration = max(float(min_duration_s), tau_hi / _MAX_FRACTION)
+    # at least 1 Hz, so that tau = 1 s (where N is read) is an averaging time of the curve
+    fits = [f for f in _FS_LADDER_HZ if 1.0 <= f <= max_fs_hz and duration * f <= max_samples]
+    fs = max(fits) if fits else 1.0
+    n = min(int(math.ceil(duration * fs)), max_samples)
+    return float(n / fs), float(fs)
+
+
+def ln_avar_offset(edf) -> np.ndarray:
+    """E[ln(AVAR_hat / AVAR)] = psi(nu/2) - ln(nu/2) for a chi-square estimate with nu = edf."""
+    e = np.asarray(edf, dtype=float)
+    return _special().digamma(e / 2.0) - np.log(e / 2.0)
+
+
+def ln_avar_sd(edf) -> np.ndarray:
+    """Std of ln(AVAR_hat), chi-square with nu = edf: sqrt(psi'(nu/2)), about sqrt(2/nu)."""
+    e = np.asarray(edf, dtype=float)
+    return np.sqrt(_special().polygamma(1, e / 2.0))
 
 
 # --------------------------------------------------------------------------- reading it
 
 def _window(taus_s, tau_range_s, min_points: int, adev=None, edf=None):
-    t = np.asarray(taus_s, dtype=float)
-    if t.ndim != 1 or t.size == 0 or not np.all(np.isfinite(t)) or np.any(t <= 0):
-        raise ValueError("taus_s: must be a non-empty 1-D array of positive averaging times")
+    t = _taus(taus_s)
     try:
         lo, hi = (float(v) for v in tau_range_s)
     except (TypeError, ValueError):
@@ -315,27 +589,159 @@ def _window(taus_s, tau_range_s, min_points: int, adev=None, edf=None):
     if sel.sum() < min_points:
         raise ValueError(f"tau_range_s: needs at least {min_points} averaging times in "
                          f"[{lo:g}, {hi:g}] s, found {int(sel.sum())}")
-    out = [np.log(t[sel])]
+    out = [sel]
     if adev is not None:
         a = np.asarray(adev, dtype=float)
         if a.shape != t.shape:
             raise ValueError(f"adev_dps: must have the shape of taus_s {t.shape}, got {a.shape}")
         if not np.all(np.isfinite(a[sel])) or np.any(a[sel] <= 0):
             raise ValueError("adev_dps: must be finite and > 0 in the fit window")
-        out.append(np.log(a[sel]))
+        out.append(a)
     if edf is not None:
         e = np.asarray(edf, dtype=float)
         if e.shape != t.shape:
             raise ValueError(f"edf: must have the shape of taus_s {t.shape}, got {e.shape}")
         if not np.all(np.isfinite(e[sel])) or np.any(e[sel] <= 0):
             raise ValueError("edf: must be finite and > 0 in the fit window")
-        out.append(e[sel])
+        out.append(e)
     return out
 
 
-def _density_coeffs(w: np.ndarray) -> np.ndarray:
-    # ln N = sum_i a_i (ln adev_i + 0.5 ln tau_i), a_i = w_i / sum w
-    return w / w.sum()
+@dataclass(frozen=True)
+class TermFit:
+    """Coefficients read back from an ADEV by the fixed-slope fit (module docstring).
+
+    Attributes
+    ----------
+    coefficients : dict term -> float
+        Read-back coefficients, TERM_UNITS.
+    rel_sigma_bound : dict term -> float
+        Bound on each coefficient's relative standard deviation (Minkowski, first order).
+    tau_range_s : (float, float)
+        The window actually used (its shortest and longest averaging time), s.
+    n_points : int
+        Averaging times in the window.
+    """
+
+    coefficients: dict
+    rel_sigma_bound: dict
+    tau_range_s: tuple
+    n_points: int
+
+
+def fit_terms(taus_s, adev_dps, edf, shapes: Mapping[str, np.ndarray],
+              tau_range_s=ARW_TAU_RANGE_S, held: Mapping[str, tuple] | None = None) -> TermFit:
+    """Read the terms' coefficients from an ADEV: fixed slopes, heights fitted.
+
+    Minimises sum_i w_i (ln adev_i^2 - o_i - ln(sum_j c_j^2 s_j(tau_i) + h_i))^2 over the
+    window, with o_i = ln_avar_offset(edf_i), w_i = 1 / ln_avar_sd(edf_i)^2 and h_i the Allan
+    variance of the held terms, for c_j > 0 (Levenberg-damped Gauss-Newton in ln c_j^2,
+    started from a non-negative linear fit of the variances). With one term and nothing held
+    this is the closed-form weighted mean ln c^2 = sum w_i (ln adev_i^2 - o_i - ln s_i) / sum w_i.
+
+    Parameters
+    ----------
+    taus_s, adev_dps, edf : array_like, shape (n_taus,)
+        Averaging times (s), ADEV (deg/s) and its edf.
+    shapes : mapping term -> array_like, shape (n_taus,)
+        term_avar_shapes of the terms to fit (at least one).
+    tau_range_s : (float, float)
+        The window, s.
+    held : mapping term -> (coefficient, shape), optional
+        Terms in the record that the window cannot resolve, held at the given coefficient
+        (TERM_UNITS) with their shape (n_taus,).
+
+    Returns
+    -------
+    TermFit
+    """
+    terms = list(shapes)
+    held = dict(held or {})
+    if not terms or any(t not in TERMS for t in terms + list(held)):
+        raise ValueError(f"shapes: must map one or more of {', '.join(TERMS)} to their shapes, "
+                         f"got {terms!r}")
+    sel, a, e = _window(taus_s, tau_range_s, len(terms), adev=adev_dps, edf=edf)
+    t = np.asarray(taus_s, dtype=float)[sel]
+    s = np.stack([np.asarray(shapes[term], dtype=float)[sel] for term in terms], axis=-1)
+    if s.shape != (t.size, len(terms)) or not np.all(np.isfinite(s)) or np.any(s <= 0):
+        raise ValueError("shapes: must be finite and > 0 at every averaging time of the window")
+    # SI inside: ln of the Allan variance in (rad/s)^2 (shapes are per coefficient^2, so the
+    # same whatever the angle unit)
+    y = 2.0 * np.log(a[sel] * DEG) - ln_avar_offset(e[sel])
+    sd = ln_avar_sd(e[sel])
+    w = 1.0 / sd ** 2
+    ln_s = np.log(s)
+    h = np.zeros(t.size)
+    for coef, shape in held.values():
+        h = h + (float(coef) * DEG) ** 2 * np.asarray(shape, dtype=float)[sel]
+    ln_h = np.log(h) if np.any(h > 0) else None
+    if len(terms) == 1 and ln_h is None:
+        p = np.array([np.sum(w * (y - ln_s[:, 0])) / np.sum(w)])
+    else:
+        p = _gauss_newton(y, w, ln_s, ln_h)
+    # sensitivity of the fitted ln c_j^2 to the data ln adev_i^2: (J^T W J)^-1 J^T W
+    jac = _jacobian(ln_s, p, ln_h)
+    sens = np.linalg.pinv(jac.T @ (w[:, None] * jac)) @ (jac * w[:, None]).T
+    # ln c = p / 2: half the bound on std(p)
+    bound = 0.5 * np.abs(sens) @ sd
+    coeffs = np.exp(0.5 * p) * RAD
+    return TermFit(coefficients={term: float(c) for term, c in zip(terms, coeffs)},
+                   rel_sigma_bound={term: float(b) for term, b in zip(terms, bound)},
+                   tau_range_s=(float(t[0]), float(t[-1])), n_points=int(t.size))
+
+
+def _log_model(ln_s: np.ndarray, p: np.ndarray, ln_h) -> np.ndarray:
+    z = ln_s + p
+    if ln_h is not None:
+        z = np.concatenate([z, ln_h[:, None]], axis=1)
+    return z
+
+
+def _jacobian(ln_s: np.ndarray, p: np.ndarray, ln_h) -> np.ndarray:
+    """d ln(sum_j e^(ln s_j + p_j) + h) / d p_j, shape (n_points, n_terms)."""
+    return _special().softmax(_log_model(ln_s, p, ln_h), axis=1)[:, :ln_s.shape[1]]
+
+
+def _gauss_newton(y: np.ndarray, w: np.ndarray, ln_s: np.ndarray, ln_h=None,
+                  max_iter: int = 200) -> np.ndarray:
+    """argmin_p sum w (y - ln(sum_j exp(ln_s_j + p_j) + h))^2, Levenberg-damped Gauss-Newton."""
+    from scipy.optimize import nnls
+    v = np.exp(y)
+    # start: non-negative least squares of the variances (held part removed), relative weights
+    rest = v - (np.exp(ln_h) if ln_h is not None else 0.0)
+    c0, _ = nnls(np.exp(ln_s) / v[:, None], np.maximum(rest, 0.0) / v)
+    scale = np.max(v[:, None] / np.exp(ln_s), axis=0)
+    p = np.log(np.clip(c0, 1e-8 * scale, None))
+    lo, hi = p - 60.0, p + 60.0   # e^60: far beyond any datasheet error, keeps exp() finite
+
+    def cost(q):
+        r = y - _special().logsumexp(_log_model(ln_s, q, ln_h), axis=1)
+        c = float(np.sum(w * r * r))
+        return (c if np.isfinite(c) else math.inf), r
+
+    c, r = cost(p)
+    lam = 1e-3
+    for _ in range(max_iter):
+        jac = _jacobian(ln_s, p, ln_h)
+        hess = jac.T @ (w[:, None] * jac)
+        g = jac.T @ (w * r)
+        while True:
+            damped = hess + lam * np.diag(np.diag(hess) + 1e-300)
+            step = np.linalg.lstsq(damped, g, rcond=None)[0]
+            trial = np.clip(p + step, lo, hi)
+            c_new, r_new = cost(trial)
+            if c_new <= c:
+                break
+            lam *= 10.0
+            if lam > 1e12:
+                return p
+        step, p = trial - p, trial
+        converged = c - c_new <= 1e-14 * max(c, 1e-300) and np.max(np.abs(step)) < 1e-10
+        c, r = c_new, r_new
+        lam = max(lam / 10.0, 1e-12)
+        if converged:
+            break
+    return p
 
 
 def _slope_coeffs(x: np.ndarray, w: np.ndarray) -> np.ndarray:
@@ -345,176 +751,61 @@ def _slope_coeffs(x: np.ndarray, w: np.ndarray) -> np.ndarray:
     return w * (x - xbar) / sxx
 
 
-def noise_density_from_adev(taus_s, adev_dps, tau_range_s=DEFAULT_TAU_RANGE_S,
-                            edf=None) -> float:
-    """The density N read from the -1/2 line at tau = 1 s, (deg/s)/sqrt(Hz).
-
-    Fits ln adev = ln N - 1/2 ln tau (slope fixed at -1/2, white rate noise) over the averaging
-    times in ``tau_range_s``: ln N = weighted mean of ln adev + 1/2 ln tau, weighted by ``edf``
-    (inverse variance of ln adev, 2 edf) when given, else equally. sigma(1 s) = N: for the
-    "sqrt_fs" noise convention this is Table 1's density; for others it is N times
-    ``convention_factor``.
-
-    Parameters
-    ----------
-    taus_s : array_like, shape (n_taus,)
-    adev_dps : array_like, shape (n_taus,)
-        ADEV, deg/s.
-    tau_range_s : (float, float)
-        The white-noise window, s (default one decade either side of 1 s).
-    edf : array_like, shape (n_taus,), optional
-
-    Returns
-    -------
-    float
-        N, (deg/s)/sqrt(Hz).
-    """
-    parsed = _window(taus_s, tau_range_s, 1, adev=adev_dps, edf=edf)
-    x, y = parsed[0], parsed[1]
-    w = parsed[2] if edf is not None else np.ones_like(x)
-    # SI inside: N in (rad/s)/sqrt(Hz), back to deg at the boundary
-    ln_n_rad = np.sum(_density_coeffs(w) * (y + np.log(DEG) + 0.5 * x))
-    return float(np.exp(ln_n_rad) * RAD)
-
-
-def readback_sigma_bound(taus_s, edf, tau_range_s=DEFAULT_TAU_RANGE_S,
-                         weighted: bool = True) -> float:
-    """Upper bound on the relative standard deviation of ``noise_density_from_adev``.
-
-    The read-back is a linear combination sum a_i ln adev_i of correlated estimates; by
-    Minkowski's inequality its std is at most sum |a_i| sd_i, with sd_i = 1/sqrt(2 edf_i) the std
-    of ln adev_i. The bound needs no assumption about the correlation between averaging times.
-
-    Parameters
-    ----------
-    taus_s, edf : array_like, shape (n_taus,)
-    tau_range_s : (float, float)
-    weighted : bool
-        True if the read-back was weighted by edf (pass edf to it), False if equally.
-
-    Returns
-    -------
-    float
-        Bound on std(ln N) ~ std(N) / N.
-    """
-    x, e = _window(taus_s, tau_range_s, 1, edf=edf)
-    w = e if weighted else np.ones_like(x)
-    return float(np.sum(np.abs(_density_coeffs(w)) / np.sqrt(2.0 * e)))
-
-
-def adev_slope(taus_s, adev_dps, tau_range_s=DEFAULT_TAU_RANGE_S, edf=None) -> float:
+def adev_slope(taus_s, adev_dps, tau_range_s=ARW_TAU_RANGE_S, edf=None,
+               estimate: bool = True) -> float:
     """The log-log slope d ln adev / d ln tau over ``tau_range_s`` (free straight-line fit).
 
-    Weighted least squares with weights ``edf`` when given, else equal. White rate noise gives
-    -1/2, bias instability 0, rate random walk +1/2 (IEEE 952 Annex C).
+    Weighted least squares (weights 1 / ln_avar_sd(edf)^2) when edf is given, else equal
+    weights; for an estimate (``estimate``) with edf, the mean offset ln_avar_offset / 2 is
+    removed from ln adev first (a model curve has none). White rate noise gives -1/2, bias
+    instability 0, rate random walk +1/2 (IEEE 952 Annex C).
 
     Parameters
     ----------
     taus_s, adev_dps : array_like, shape (n_taus,)
     tau_range_s : (float, float)
     edf : array_like, shape (n_taus,), optional
+    estimate : bool
+        adev_dps is an estimate (True) or a model's exact ADEV (False).
 
     Returns
     -------
     float
     """
     parsed = _window(taus_s, tau_range_s, 2, adev=adev_dps, edf=edf)
-    x, y = parsed[0], parsed[1]
-    w = parsed[2] if edf is not None else np.ones_like(x)
+    sel, a = parsed[0], parsed[1]
+    x = np.log(np.asarray(taus_s, dtype=float)[sel])
+    y = np.log(a[sel])
+    if edf is not None:
+        e = parsed[2][sel]
+        if estimate:
+            y = y - 0.5 * ln_avar_offset(e)
+        w = 1.0 / ln_avar_sd(e) ** 2
+    else:
+        w = np.ones_like(x)
     return float(np.sum(_slope_coeffs(x, w) * y))
 
 
-def slope_sigma_bound(taus_s, edf, tau_range_s=DEFAULT_TAU_RANGE_S,
-                      weighted: bool = True) -> float:
-    """Upper bound on the std of ``adev_slope``: sum |c_i| / sqrt(2 edf_i) (Minkowski).
+def slope_sigma_bound(taus_s, edf, tau_range_s=ARW_TAU_RANGE_S, weighted: bool = True) -> float:
+    """Upper bound on the std of ``adev_slope``: sum |c_i| sd_i / 2 (Minkowski).
+
+    sd_i = ln_avar_sd(edf_i), the std of ln AVAR (ln adev has half of it).
 
     Parameters
     ----------
     taus_s, edf : array_like, shape (n_taus,)
     tau_range_s : (float, float)
     weighted : bool
-        As the slope was fitted (with edf weights or equally).
+        As the slope was fitted (with edf or equally).
     """
-    x, e = _window(taus_s, tau_range_s, 2, edf=edf)
-    w = e if weighted else np.ones_like(x)
-    return float(np.sum(np.abs(_slope_coeffs(x, w)) / np.sqrt(2.0 * e)))
-
-
-def readback_tolerance(curve: AdevCurve, tau_s: float = 1.0,
-                       ci: float = THREE_SIGMA_CI) -> float:
-    """Relative tolerance for the read-back N: the ADEV's confidence interval at ``tau_s``.
-
-    The larger relative side of allantools.confidence_interval(1, edf(tau_s), ci), the
-    chi-square interval of the true ADEV given the estimate, with Greenhall's edf for the
-    record's length. At the default ci (3 sigma, 99.73 %) this is about 3 / sqrt(2 edf). The
-    edf-weighted read-back over a window at and around tau_s has a std no larger than the ADEV at
-    tau_s (``readback_sigma_bound`` bounds it), so the tolerance is conservative.
-
-    Returns
-    -------
-    float
-        max(1 - low, high - 1) of the relative interval.
-    """
-    if not isinstance(curve, AdevCurve):
-        raise ValueError(f"curve: must be an AdevCurve, got {type(curve).__name__}")
-    ci = _check_ci(ci)
-    e = curve.edf[curve.index(tau_s)]
-    lo, hi = allantools.confidence_interval(1.0, e, ci=ci)
-    return float(max(1.0 - lo, hi - 1.0))
-
-
-# --------------------------------------------------------------------------- the conventions
-
-def convention_factor(gyro: "str | GyroSpec | Mapping", fs_hz: float,
-                      conventions: Conventions = Conventions(),
-                      sources: ErrorSources = DEFAULT_SOURCES) -> float:
-    """Read-back density / Table 1 density under a noise convention (and the scale factor).
-
-    ADEV(1 s) of discrete white noise of per-sample std sigma at rate fs is sigma / sqrt(fs), so
-    the read-back is N x sigma / (N sqrt(fs)) x (1 + dK/K if the scale-factor error is on):
-    1 for "sqrt_fs", 1/sqrt(2) for "sqrt_half_fs", sqrt(BW/fs) for "sqrt_bandwidth",
-    1/sqrt(fs) (fs in Hz) for "density_as_sigma"; 0 when the noise is off. A band limit
-    (``conventions.bandlimit``) changes the ADEV only at tau of the order of 1/(2 pi BW), not at
-    1 s, and is ignored here.
-    """
-    spec = resolve_gyro(gyro)
-    _check_positive("fs_hz", fs_hz)
-    if not sources.noise or spec.noise_density_dps_per_rtHz == 0:
-        return 0.0
-    f = noise_sigma_rps(spec, fs_hz, conventions) / (
-        spec.noise_density_dps_per_rtHz * DEG * math.sqrt(fs_hz))
-    if sources.scale_factor:
-        f *= 1.0 + scale_factor_error(spec, conventions)
-    return float(f)
-
-
-def expected_noise_density_dps_per_rtHz(gyro: "str | GyroSpec | Mapping", fs_hz: float,
-                                        conventions: Conventions = Conventions(),
-                                        sources: ErrorSources = DEFAULT_SOURCES) -> float:
-    """What the read-back should give: Table 1's N times ``convention_factor``."""
-    spec = resolve_gyro(gyro)
-    return spec.noise_density_dps_per_rtHz * convention_factor(spec, fs_hz, conventions, sources)
+    sel, e = _window(taus_s, tau_range_s, 2, edf=edf)
+    x = np.log(np.asarray(taus_s, dtype=float)[sel])
+    sd = ln_avar_sd(e[sel])
+    w = 1.0 / sd ** 2 if weighted else np.ones_like(x)
+    return float(np.sum(np.abs(_slope_coeffs(x, w)) * sd / 2.0))
 
 
 # --------------------------------------------------------------------------- the bias
-
-def bias_floor_reference_dps(gyro: "str | GyroSpec | Mapping",
-                             conventions: Conventions = Conventions()) -> float:
-    """Height of a bias-instability floor equal to the datasheet bias, deg/s (a reference).
-
-    0.664 x |B| (IEEE 952 Annex C), with B the Table 1 bias in deg/s under the span convention.
-    Eq. 1 has no bias instability: its constant B is a turn-on bias, which the ADEV cannot see.
-    """
-    spec = resolve_gyro(gyro)
-    return float(BIAS_INSTABILITY_FACTOR * abs(bias_rps(spec, conventions)) * RAD)
-
-
-def floor_crossing_tau_s(noise_density_dps_per_rtHz: float, floor_dps: float) -> float:
-    """The tau at which N / sqrt(tau) equals ``floor_dps``: (N / floor)^2, s."""
-    _check_positive("noise_density_dps_per_rtHz", noise_density_dps_per_rtHz)
-    _check_positive("floor_dps", floor_dps)
-    return float((noise_density_dps_per_rtHz / floor_dps) ** 2)
-
 
 @dataclass(frozen=True)
 class BiasInvisibility:
@@ -525,7 +816,7 @@ class BiasInvisibility:
     bias_dps : float
         The bias in the record, deg/s.
     max_rel_diff_mean_removed : float
-        max |ADEV(output - its mean) / ADEV(noise alone) - 1| over the taus.
+        max |ADEV(output - its mean) / ADEV(random terms alone) - 1| over the taus.
     max_rel_diff_angle_kept : float
         The same for the ADEV of the integrated angle with the bias kept (allantools' phase
         route, which removes nothing): the constant cancels in the second difference itself.
@@ -542,39 +833,64 @@ class BiasInvisibility:
 def _oadev_angle_dps(rate_dps: np.ndarray, fs_hz: float, taus_s: np.ndarray) -> np.ndarray:
     # the angle a rate-integrating gyro would give, offset included, fed as phase
     angle_rad = np.concatenate([[0.0], np.cumsum(rate_dps * DEG)]) / fs_hz
-    t, dev, _, _ = allantools.oadev(angle_rad, rate=fs_hz, data_type="phase", taus=taus_s)
+    t, dev, _, _ = _allantools().oadev(angle_rad, rate=fs_hz, data_type="phase", taus=taus_s)
     if t.shape != np.shape(taus_s):
         raise RuntimeError("allantools.oadev returned other averaging times than asked for")
     return dev * RAD
 
 
-def bias_invisibility(gyro: "str | GyroSpec | Mapping", duration_s: float, fs_hz: float,
-                      taus_s=None, conventions: Conventions = Conventions(),
-                      seed: int = 0, axis: int = 0) -> BiasInvisibility:
-    """Show, by computation, that Eq. 1's constant bias is absent from the ADEV.
+def _random_only(sources: ErrorSources) -> ErrorSources:
+    return dataclasses.replace(sources, bias=False, accel=False, scale_factor=False)
 
-    Three records with the same seed, hence the same noise: bias + noise, noise alone, bias
-    alone. Compared: the ADEV of the mean-removed bias + noise output, and the ADEV of its
-    integrated angle with the bias kept, each against the ADEV of the noise alone.
+
+def bias_invisibility(gyro: "str | GyroSpec | Mapping", duration_s: float,
+                      options: SimOptions = SimOptions(), taus_s=None,
+                      sources: ErrorSources = DEFAULT_SOURCES, axis: int = 0,
+                      with_bias_dps: "np.ndarray | None" = None,
+                      mean_removed: "AdevCurve | None" = None) -> BiasInvisibility:
+    """Show, by computation, that the constant bias is absent from the ADEV.
+
+    Three records with the same seed, hence the same random draws: bias + random terms, the
+    random terms alone, the bias alone. Compared: the ADEV of the mean-removed bias + random
+    output, and the ADEV of its integrated angle with the bias kept, each against the ADEV of
+    the random terms alone.
+
+    Parameters
+    ----------
+    gyro, duration_s, options, axis
+        As in stationary_output.
+    taus_s : array_like, optional
+        Default log_taus of the record.
+    sources : ErrorSources
+        The random terms of the record (the bias is switched on and off here).
+    with_bias_dps : ndarray, shape (n_samples,), optional
+        The bias + random record if already generated (stationary_output with the bias on).
+    mean_removed : AdevCurve, optional
+        Its mean-removed ADEV at taus_s if already computed.
 
     Returns
     -------
     BiasInvisibility
     """
     spec = resolve_gyro(gyro)
-    with_bias = stationary_output(spec, duration_s, fs_hz, conventions, seed,
-                                  ErrorSources.only("bias", "noise"), axis)
-    noise_only = stationary_output(spec, duration_s, fs_hz, conventions, seed,
-                                   ErrorSources.only("noise"), axis)
-    bias_only = stationary_output(spec, duration_s, fs_hz, conventions, seed,
-                                  ErrorSources.only("bias"), axis)
+    options = _check_options(options)
+    sources = _random_only(_check_sources(sources))
+    fs = options.fs_hz
+    if with_bias_dps is None:
+        with_bias_dps = stationary_output(spec, duration_s,
+                                          dataclasses.replace(sources, bias=True),
+                                          options, axis)
+    random_only = stationary_output(spec, duration_s, sources, options, axis)
+    bias_only = stationary_output(spec, duration_s, ErrorSources.only("bias"), options, axis)
     if taus_s is None:
-        taus_s = log_taus(duration_s, fs_hz)
-    ref = overlapping_adev(noise_only, fs_hz, taus_s).adev_dps
-    removed = overlapping_adev(with_bias - with_bias.mean(), fs_hz, taus_s).adev_dps
-    kept = _oadev_angle_dps(with_bias, fs_hz, np.asarray(taus_s, dtype=float))
-    only = _oadev_angle_dps(bias_only, fs_hz, np.asarray(taus_s, dtype=float))
-    return BiasInvisibility(bias_dps=float(bias_rps(spec, conventions) * RAD),
+        taus_s = log_taus(duration_s, fs)
+    taus = np.asarray(taus_s, dtype=float)
+    ref = overlapping_adev(random_only, fs, taus).adev_dps
+    removed = (mean_removed if mean_removed is not None else
+               overlapping_adev(with_bias_dps - with_bias_dps.mean(), fs, taus)).adev_dps
+    kept = _oadev_angle_dps(with_bias_dps, fs, taus)
+    only = _oadev_angle_dps(bias_only, fs, taus)
+    return BiasInvisibility(bias_dps=float(bias_rps(spec, options.conventions) * RAD),
                             max_rel_diff_mean_removed=float(np.max(np.abs(removed / ref - 1))),
                             max_rel_diff_angle_kept=float(np.max(np.abs(kept / ref - 1))),
                             bias_only_adev_max_dps=float(np.max(only)))
@@ -583,285 +899,222 @@ def bias_invisibility(gyro: "str | GyroSpec | Mapping", duration_s: float, fs_hz
 # --------------------------------------------------------------------------- the whole check
 
 @dataclass(frozen=True)
+class TermReadback:
+    """One noise term read back from the ADEV, against what the datasheet makes it.
+
+    Attributes
+    ----------
+    term : str
+        One of TERMS.
+    datasheet : float
+        The datasheet's coefficient (TERM_UNITS).
+    expected : float
+        What the ADEV should show: datasheet x convention factor (N) or x (1 + dK/K).
+    readback : float
+        The fitted coefficient.
+    rel_error : float
+        readback / expected - 1.
+    rel_sigma_bound : float
+        Bound on the read-back's relative standard deviation (from the edf).
+    tolerance : float
+        3 x rel_sigma_bound.
+    read_tau_s : float
+        Where IEEE 952 reads the line (1 s for N, 3 s for K; nan for the floor).
+    visible : bool
+        Whether the term carries more than VISIBLE_SHARE of the model's Allan variance at some
+        tau of the fit window. A term that does not is not read back (readback, rel_error,
+        rel_sigma_bound and tolerance are nan): the ADEV does not show it, and the fit holds
+        it at its expected value.
+    max_share : float
+        Its largest share of the model's Allan variance over the fit window.
+    """
+
+    term: str
+    datasheet: float
+    expected: float
+    readback: float
+    rel_error: float
+    rel_sigma_bound: float
+    tolerance: float
+    read_tau_s: float
+    visible: bool = True
+    max_share: float = 1.0
+
+    @property
+    def within_tolerance(self) -> bool:
+        """|rel_error| <= tolerance (vacuously True for a term the ADEV does not show)."""
+        return bool(not self.visible or abs(self.rel_error) <= self.tolerance)
+
+
+@dataclass(frozen=True)
 class GyroCheck:
     """The Allan-deviation check of one gyro.
 
     Attributes
     ----------
     name : str
+    spec : GyroSpec
+    duration_s : float
+    options : SimOptions
+        fs_hz, seed and conventions of the record.
+    sources : ErrorSources
     curve : AdevCurve
-        ADEV of the output with the bias in it (one axis).
-    curve_mean_removed : AdevCurve
-        ADEV of the same output, mean removed.
-    table1_dps_per_rtHz, expected_dps_per_rtHz, readback_dps_per_rtHz : float
-        Table 1's N, N x convention factor, and the read-back.
+        ADEV of the output with the constant bias in it (one axis), edf for the dominant
+        noise type at each tau.
+    curve_mean_removed : AdevCurve or None
+        The same output with its mean removed (None without the bias check).
+    model_adev_dps : ndarray, shape (n_taus,)
+        The expected ADEV: sqrt(sum expected coefficient^2 x shape).
+    model_terms_adev_dps : dict term -> ndarray, shape (n_taus,)
+        Each expected term alone.
+    terms : dict term -> TermReadback
+        Every term the record contains, read back (or marked not visible).
     convention_factor : float
-    rel_error : float
-        readback / expected - 1.
-    tolerance : float
-        readback_tolerance at tau = 1 s, 3 sigma.
-    rel_sigma_bound : float
-        Bound on the read-back's relative std (readback_sigma_bound).
+    fit_tau_range_s : (float, float)
+        The averaging times of the fit window, s.
     adev_1s_dps, edf_1s : float
-    slope, slope_sigma_bound : float
-        Free log-log slope over the window and a bound on its std.
-    bias_floor_reference_dps, floor_crossing_tau_s : float
-        0.664 |B|, and where the read-back -1/2 line crosses it.
-    bias : BiasInvisibility
-    tau_range_s : tuple
+    slope, slope_expected, slope_sigma_bound : float
+        Free log-log slope over ARW_TAU_RANGE_S, the same fit applied to the model's ADEV
+        (-1/2 for white noise alone), and the bound on its std.
+    slope_long, slope_long_expected, slope_long_sigma_bound : float
+        The same from the top of that window to the longest tau (nan if fewer than two taus).
     max_abs_z : float
-        max over all taus of |ln(ADEV / (expected N / sqrt(tau)))| sqrt(2 edf): the worst
-        deviation from the white-noise line in units of the ADEV's own std.
-    slope_long, slope_long_sigma_bound : float
-        The slope from the top of the fit window to the longest tau (a floor would give 0),
-        and a bound on its std; nan if fewer than two taus lie there.
+        max over all taus of |ln(ADEV^2 / model^2) - offset| / sd: the worst deviation of the
+        curve from the expected model in units of the estimate's own std.
+    bias : BiasInvisibility or None
     """
 
     name: str
+    spec: GyroSpec
+    duration_s: float
+    options: SimOptions
+    sources: ErrorSources
     curve: AdevCurve
-    curve_mean_removed: AdevCurve
-    table1_dps_per_rtHz: float
-    expected_dps_per_rtHz: float
-    readback_dps_per_rtHz: float
+    curve_mean_removed: "AdevCurve | None"
+    model_adev_dps: np.ndarray
+    model_terms_adev_dps: dict
+    terms: dict
     convention_factor: float
-    rel_error: float
-    tolerance: float
-    rel_sigma_bound: float
+    fit_tau_range_s: tuple
     adev_1s_dps: float
     edf_1s: float
     slope: float
+    slope_expected: float
     slope_sigma_bound: float
-    bias_floor_reference_dps: float
-    floor_crossing_tau_s: float
-    bias: BiasInvisibility
-    tau_range_s: tuple = field(default=DEFAULT_TAU_RANGE_S)
-    max_abs_z: float = float("nan")
-    slope_long: float = float("nan")
-    slope_long_sigma_bound: float = float("nan")
+    slope_long: float
+    slope_long_expected: float
+    slope_long_sigma_bound: float
+    max_abs_z: float
+    bias: "BiasInvisibility | None" = None
 
     @property
     def within_tolerance(self) -> bool:
-        return abs(self.rel_error) <= self.tolerance
+        """Every term the ADEV shows read back within its tolerance."""
+        return all(r.within_tolerance for r in self.terms.values())
 
 
-def check_gyro(gyro: "str | GyroSpec | Mapping", duration_s: float, fs_hz: float,
-               conventions: Conventions = Conventions(), seed: int = 0,
-               sources: ErrorSources = DEFAULT_SOURCES, taus_s=None,
-               tau_range_s=DEFAULT_TAU_RANGE_S, axis: int = 0) -> GyroCheck:
-    """Record the gyro at rest, compute its ADEV, read N back, and check the bias.
+def _default_window(terms, taus_s: np.ndarray, fs_hz: float) -> tuple:
+    if list(terms) == ["angle_random_walk"]:
+        return ARW_TAU_RANGE_S
+    return (max(0.1, _MIN_SAMPLES_IN_FIT / fs_hz), float(taus_s[-1]))
+
+
+def check_gyro(gyro: "str | GyroSpec | Mapping", duration_s: float | None = None,
+               options: SimOptions = SimOptions(), sources: ErrorSources = DEFAULT_SOURCES,
+               taus_s=None, tau_range_s=None, axis: int = 0,
+               bias_check: bool = True) -> GyroCheck:
+    """Record the gyro at rest, compute its ADEV, read every term back, and check the bias.
 
     Parameters
     ----------
     gyro : str, GyroSpec or mapping
-    duration_s, fs_hz : float
-    conventions : sensors.Conventions
-    seed : int
+    duration_s : float, optional
+        Record length, s. None: length and sample rate from record_for (options.fs_hz is
+        then replaced).
+    options : SimOptions
+        Sample rate, seed and conventions of the record.
     sources : sensors.ErrorSources
-        Must include the noise.
+        At least one random term must be on with a non-zero coefficient.
     taus_s : array_like, optional
         Default ``log_taus``; must contain 1 s.
-    tau_range_s : (float, float)
-        The -1/2 fit window.
+    tau_range_s : (float, float), optional
+        The fit window. Default ARW_TAU_RANGE_S (0.1-10 s) for white noise alone, else from
+        max(0.1 s, 10 samples) to the longest tau.
     axis : {0, 1, 2}
+    bias_check : bool
+        Also run bias_invisibility and the mean-removed curve (three more records).
 
     Returns
     -------
     GyroCheck
     """
     spec = resolve_gyro(gyro)
-    if not isinstance(sources, ErrorSources) or not sources.noise:
-        raise ValueError("sources: the noise source must be on to read a density back")
-    if axis not in (0, 1, 2):
-        raise ValueError(f"axis: must be 0, 1 or 2, got {axis!r}")
-    rate = stationary_output(spec, duration_s, fs_hz, conventions, seed, sources, axis)
+    options = _check_options(options)
+    sources = _check_sources(sources)
+    axis = _check_axis(axis)
+    if duration_s is None:
+        duration_s, fs_auto = record_for(spec, options.conventions, sources)
+        options = options.replace(fs_hz=fs_auto)
+    fs, conv = options.fs_hz, options.conventions
+    expected = expected_coefficients(spec, fs, conv, sources)
+    if not expected:
+        raise ValueError("sources: no random term is on with a non-zero coefficient, so the "
+                         "ADEV has nothing to read back")
+    rate = stationary_output(spec, duration_s, sources, options, axis)
     if taus_s is None:
-        taus_s = log_taus(duration_s, fs_hz)
-    curve = overlapping_adev(rate, fs_hz, taus_s)
-    removed = overlapping_adev(rate - rate.mean(), fs_hz, taus_s)
+        taus_s = log_taus(duration_s, fs)
+    taus = _taus(taus_s)
+    shapes = term_avar_shapes(spec, taus, list(expected), conv)
+    alphas = dominant_alphas(shapes, expected)
+    curve = overlapping_adev(rate, fs, taus, alpha=alphas)
     i1 = curve.index(1.0)
-    readback = noise_density_from_adev(curve.taus_s, curve.adev_dps, tau_range_s, curve.edf)
-    expected = expected_noise_density_dps_per_rtHz(spec, fs_hz, conventions, sources)
-    floor = bias_floor_reference_dps(spec, conventions)
-    z = np.log(curve.adev_dps * np.sqrt(curve.taus_s) / expected) * np.sqrt(2.0 * curve.edf)
-    long_range = (float(tau_range_s[1]), float(curve.taus_s[-1]))
+    window = _default_window(expected, curve.taus_s, fs) if tau_range_s is None else tau_range_s
+    sel = _window(curve.taus_s, window, 1)[0]
+    share = {t: float(np.max(v[sel])) for t, v in term_shares(shapes, expected).items()}
+    visible = [t for t in expected if share[t] > VISIBLE_SHARE] or [max(share, key=share.get)]
+    fit = fit_terms(curve.taus_s, curve.adev_dps, curve.edf, {t: shapes[t] for t in visible},
+                    window, held={t: (expected[t], shapes[t]) for t in expected
+                                  if t not in visible})
+    sheet = _datasheet_coefficients(spec)
+    terms = {}
+    nan = float("nan")
+    for term, exp in expected.items():
+        shown = term in visible
+        got = fit.coefficients[term] if shown else nan
+        bound = fit.rel_sigma_bound[term] if shown else nan
+        terms[term] = TermReadback(term=term, datasheet=float(sheet[term]), expected=float(exp),
+                                   readback=got, rel_error=got / exp - 1.0,
+                                   rel_sigma_bound=bound, tolerance=3.0 * bound,
+                                   read_tau_s=READ_TAU_S[term], visible=shown,
+                                   max_share=share[term])
+    model = model_adev_dps(shapes, expected)
+    z = ((2.0 * np.log(curve.adev_dps / model) - ln_avar_offset(curve.edf))
+         / ln_avar_sd(curve.edf))
+
+    def slopes(rng):
+        return (adev_slope(curve.taus_s, curve.adev_dps, rng, curve.edf),
+                adev_slope(curve.taus_s, model, rng, curve.edf, estimate=False),
+                slope_sigma_bound(curve.taus_s, curve.edf, rng))
+
+    slope = slopes(ARW_TAU_RANGE_S)
+    long_range = (float(ARW_TAU_RANGE_S[1]), float(curve.taus_s[-1]))
     if np.sum(curve.taus_s >= long_range[0] * (1 - 1e-12)) >= 2:
-        slope_long = adev_slope(curve.taus_s, curve.adev_dps, long_range, curve.edf)
-        slope_long_bound = slope_sigma_bound(curve.taus_s, curve.edf, long_range)
+        slope_long = slopes(long_range)
     else:
-        slope_long = slope_long_bound = float("nan")
+        slope_long = (float("nan"),) * 3
+    removed = bias = None
+    if bias_check:
+        removed = overlapping_adev(rate - rate.mean(), fs, taus, alpha=alphas)
+        bias = bias_invisibility(spec, duration_s, options, taus, sources, axis,
+                                 with_bias_dps=rate if sources.bias else None,
+                                 mean_removed=removed if sources.bias else None)
     return GyroCheck(
-        name=spec.name, curve=curve, curve_mean_removed=removed,
-        table1_dps_per_rtHz=spec.noise_density_dps_per_rtHz, expected_dps_per_rtHz=expected,
-        readback_dps_per_rtHz=readback,
-        convention_factor=convention_factor(spec, fs_hz, conventions, sources),
-        rel_error=readback / expected - 1.0, tolerance=readback_tolerance(curve, 1.0),
-        rel_sigma_bound=readback_sigma_bound(curve.taus_s, curve.edf, tau_range_s),
-        adev_1s_dps=float(curve.adev_dps[i1]), edf_1s=float(curve.edf[i1]),
-        slope=adev_slope(curve.taus_s, curve.adev_dps, tau_range_s, curve.edf),
-        slope_sigma_bound=slope_sigma_bound(curve.taus_s, curve.edf, tau_range_s),
-        bias_floor_reference_dps=floor,
-        floor_crossing_tau_s=(floor_crossing_tau_s(readback, floor) if floor > 0
-                              else float("inf")),
-        bias=bias_invisibility(spec, duration_s, fs_hz, curve.taus_s, conventions, seed, axis),
-        tau_range_s=tuple(float(v) for v in tau_range_s), max_abs_z=float(np.max(np.abs(z))),
-        slope_long=slope_long, slope_long_sigma_bound=slope_long_bound)
-
-
-def check_rows(checks: Iterable[GyroCheck]) -> list[dict]:
-    """Result rows (quantity, value, unit) of the checks, ids allan.<gyro>.<what>."""
-    dens = "(deg/s)/sqrt(Hz)"
-    rows = []
-    for c in checks:
-        p = f"allan.{c.name.lower()}"
-        rows += [
-            dict(quantity=f"{p}.noise_density_table1", value=c.table1_dps_per_rtHz, unit=dens),
-            dict(quantity=f"{p}.convention_factor", value=c.convention_factor, unit="1"),
-            dict(quantity=f"{p}.noise_density_expected", value=c.expected_dps_per_rtHz,
-                 unit=dens),
-            dict(quantity=f"{p}.noise_density_readback", value=c.readback_dps_per_rtHz,
-                 unit=dens),
-            dict(quantity=f"{p}.readback_rel_error", value=c.rel_error, unit="1"),
-            dict(quantity=f"{p}.readback_tolerance", value=c.tolerance, unit="1"),
-            dict(quantity=f"{p}.readback_rel_sigma_bound", value=c.rel_sigma_bound, unit="1"),
-            dict(quantity=f"{p}.readback_within_tolerance", value=float(c.within_tolerance),
-                 unit="1"),
-            dict(quantity=f"{p}.adev_1s", value=c.adev_1s_dps, unit="deg/s"),
-            dict(quantity=f"{p}.edf_1s", value=c.edf_1s, unit="1"),
-            dict(quantity=f"{p}.slope", value=c.slope, unit="1"),
-            dict(quantity=f"{p}.slope_sigma_bound", value=c.slope_sigma_bound, unit="1"),
-            dict(quantity=f"{p}.slope_long", value=c.slope_long, unit="1"),
-            dict(quantity=f"{p}.slope_long_sigma_bound", value=c.slope_long_sigma_bound,
-                 unit="1"),
-            dict(quantity=f"{p}.max_abs_z", value=c.max_abs_z, unit="1"),
-            dict(quantity=f"{p}.bias", value=c.bias.bias_dps, unit="deg/s"),
-            dict(quantity=f"{p}.bias_floor_reference", value=c.bias_floor_reference_dps,
-                 unit="deg/s"),
-            dict(quantity=f"{p}.bias_floor_crossing_tau", value=c.floor_crossing_tau_s,
-                 unit="s"),
-            dict(quantity=f"{p}.bias_mean_removed_max_rel_diff",
-                 value=c.bias.max_rel_diff_mean_removed, unit="1"),
-            dict(quantity=f"{p}.bias_kept_max_rel_diff", value=c.bias.max_rel_diff_angle_kept,
-                 unit="1"),
-            dict(quantity=f"{p}.bias_only_adev_max", value=c.bias.bias_only_adev_max_dps,
-                 unit="deg/s"),
-        ]
-    return rows
-
-
-def check_markdown(checks: Sequence[GyroCheck]) -> str:
-    """The "what we see" text, every number computed from the checks."""
-    checks = list(checks)
-    lines = []
-    for c in checks:
-        verdict = "within" if c.within_tolerance else "**outside**"
-        conv = ("" if abs(c.convention_factor - 1) < 1e-12 else
-                f" (Table 1's N = {c.table1_dps_per_rtHz:.4g} times the convention factor "
-                f"{c.convention_factor:.4g})")
-        lines.append(
-            f"- **{c.name}**: read-back N = **{c.readback_dps_per_rtHz:.4g}** (deg/s)/sqrt(Hz), "
-            f"expected {c.expected_dps_per_rtHz:.4g}{conv}; relative error "
-            f"{c.rel_error:+.2%}, {verdict} the tolerance +-{c.tolerance:.2%} (3-sigma "
-            f"chi-square interval of ADEV(1 s), Greenhall edf = {c.edf_1s:.0f}; the fit's own "
-            f"relative std is at most {c.rel_sigma_bound:.2%}). Slope over "
-            f"{c.tau_range_s[0]:g}-{c.tau_range_s[1]:g} s: {c.slope:.4f} "
-            f"(std at most {c.slope_sigma_bound:.4f}; white rate noise: -0.5); from "
-            f"{c.tau_range_s[1]:g} s to {c.curve.taus_s[-1]:.3g} s: {c.slope_long:.3f} (std at "
-            f"most {c.slope_long_sigma_bound:.3f}; a floor would give 0). Every ADEV point lies "
-            f"within {c.max_abs_z:.1f} sigma of N / sqrt(tau).")
-    lines.append("")
-    lines.append("**The constant bias.** ")
-    for c in checks:
-        b = c.bias
-        t_c, taus = c.floor_crossing_tau_s, c.curve.taus_s
-        where = (f"the read-back -1/2 line crosses it at tau = {t_c:.3g} s" if np.isfinite(t_c)
-                 else "there is no bias")
-        if np.isfinite(t_c) and t_c < taus[0]:
-            where += (f", below the shortest tau computed ({taus[0]:g} s): the whole curve lies "
-                      "below this level")
-        elif np.isfinite(t_c) and t_c > taus[-1]:
-            where += f", beyond the longest tau computed ({taus[-1]:.3g} s)"
-        lines.append(
-            f"- {c.name}: B = {b.bias_dps:.4g} deg/s in the record. ADEV of the mean-removed "
-            f"output vs the noise alone: max relative difference {b.max_rel_diff_mean_removed:.1e};"
-            f" ADEV of the integrated angle with B kept: {b.max_rel_diff_angle_kept:.1e}; "
-            f"a bias-only record has ADEV at most {b.bias_only_adev_max_dps:.1e} deg/s "
-            f"(round-off). A bias-instability floor equal to B would sit at 0.664 B = "
-            f"{c.bias_floor_reference_dps:.3g} deg/s; {where}.")
-    lines.append("")
-    invisible = all(c.bias.max_rel_diff_angle_kept < 1e-6 for c in checks)
-    no_floor = all(abs(c.slope_long + 0.5) <= 3 * c.slope_long_sigma_bound
-                   and abs(c.slope_long) > 3 * c.slope_long_sigma_bound for c in checks
-                   if np.isfinite(c.slope_long))
-    lines.append(
-        ("So the constant bias of Eq. 1 is invisible to the Allan deviation (it cancels in the "
-         "second difference, to round-off)" if invisible else
-         "**The bias is not invisible to round-off here** (see the differences above)")
-        + (", and beyond the fit window the slope stays within 3 sigma of -1/2 and more than "
-           "3 sigma from 0: no floor. " if no_floor else
-           ". **Beyond the fit window the slope departs from -1/2 or is not clear of 0.** ")
-        + "The dotted levels are where a real gyro's curve would flatten if its bias "
-        "instability equalled the datasheet bias; Eq. 1 has no bias instability, so the model "
-        "cannot show one.")
-    return "\n".join(lines)
-
-
-def plot_adev(checks: Sequence[GyroCheck], title: str, colours: Mapping[str, str] | None = None):
-    """Log-log ADEV of several gyros in the house style.
-
-    Per gyro: the ADEV of the output (bias in it) with its one-sigma chi-square band; the ADEV of
-    the mean-removed output as open circles; Table 1's line N / sqrt(tau) dashed, with N marked
-    at tau = 1 s (plotting.mark_published); the 0.664 B reference level dotted.
-
-    Returns
-    -------
-    matplotlib.figure.Figure
-    """
-    import matplotlib.pyplot as plt
-    from matplotlib.lines import Line2D
-
-    from .plotting import GYRO_COLOURS, OKABE_ITO, PUBLISHED_STYLE, mark_published
-
-    colours = dict(GYRO_COLOURS, **(colours or {}))
-    fig, ax = plt.subplots(figsize=(8.6, 5.4))
-    t_all = np.concatenate([c.curve.taus_s for c in checks])
-    t_line = np.array([t_all.min(), t_all.max()])
-    gyro_handles = []
-    for i, c in enumerate(checks):
-        col = colours.get(c.name, OKABE_ITO["black"])
-        cv = c.curve
-        ax.fill_between(cv.taus_s, cv.ci_low_dps, cv.ci_high_dps, color=col, alpha=0.2, lw=0)
-        (h,) = ax.plot(cv.taus_s, cv.adev_dps, color=col, lw=1.6)
-        gyro_handles.append((h, f"{c.name}: read-back N = {c.readback_dps_per_rtHz:.4g}, "
-                                f"Table 1 N = {c.table1_dps_per_rtHz:.4g} "
-                                r"(deg/s)/$\sqrt{\mathrm{Hz}}$"))
-        ax.plot(c.curve_mean_removed.taus_s[::2], c.curve_mean_removed.adev_dps[::2], "o",
-                mfc="none", mec=col, ms=4.5, mew=0.9)
-        ax.plot(t_line, c.expected_dps_per_rtHz / np.sqrt(t_line), color=col, lw=0.9, ls="--")
-        mark_published(ax, 1.0, c.table1_dps_per_rtHz, None)
-        if c.bias_floor_reference_dps > 0:
-            ax.axhline(c.bias_floor_reference_dps, color=col, lw=1.0, ls=":")
-            ax.annotate(f"0.664 B, {c.name}", (t_line[0], c.bias_floor_reference_dps),
-                        textcoords="offset points", xytext=(2, 3), ha="left", fontsize=7.5,
-                        color=col)
-    ax.set_xscale("log")
-    ax.set_yscale("log")
-    ax.set_xlabel(r"averaging time $\tau$ [s]")
-    ax.set_ylabel(r"Allan deviation $\sigma(\tau)$ [deg/s]")
-    ax.axvspan(*checks[0].tau_range_s, color=OKABE_ITO["yellow"], alpha=0.12, lw=0)
-    style = [
-        (Line2D([], [], color="grey", lw=1.6), "overlapping ADEV of the output, bias in it"),
-        (Line2D([], [], color="grey", lw=6, alpha=0.3), r"$\pm 1\sigma$ (Greenhall edf)"),
-        (Line2D([], [], color="grey", marker="o", mfc="none", ls="none", ms=4.5),
-         "same output, mean removed"),
-        (Line2D([], [], color="grey", lw=0.9, ls="--"), r"$N/\sqrt{\tau}$, Table 1 density"),
-        (Line2D([], [], **PUBLISHED_STYLE), r"Table 1 N at $\tau$ = 1 s"),
-        (Line2D([], [], color="grey", lw=1.0, ls=":"),
-         "0.664 B: a bias-instability floor = datasheet bias\n(reference; not in Eq. 1)"),
-        (Line2D([], [], color=OKABE_ITO["yellow"], lw=6, alpha=0.3), "-1/2 fit window"),
-    ]
-    leg1 = ax.legend(*zip(*gyro_handles), loc="lower left", fontsize=7.5)
-    ax.add_artist(leg1)
-    ax.legend(*zip(*style), loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=7.5)
-    ax.set_title(title, loc="left")
-    fig.tight_layout()
-    return fig
+        name=spec.name, spec=spec, duration_s=float(duration_s), options=options,
+        sources=sources, curve=curve, curve_mean_removed=removed, model_adev_dps=model,
+        model_terms_adev_dps={t: float(c) * np.sqrt(shapes[t]) for t, c in expected.items()},
+        terms=terms, convention_factor=convention_factor(spec, fs, conv, sources),
+        fit_tau_range_s=fit.tau_range_s, adev_1s_dps=float(curve.adev_dps[i1]),
+        edf_1s=float(curve.edf[i1]), slope=slope[0], slope_expected=slope[1],
+        slope_sigma_bound=slope[2], slope_long=slope_long[0],
+        slope_long_expected=slope_long[1], slope_long_sigma_bound=slope_long[2],
+        max_abs_z=float(np.max(np.abs(z))), bias=bias)

@@ -28,7 +28,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 
 from ..experiment import SimOptions
-from ..published import load_published, published_value
+from .. import paper
 from ..sensors import resolve_gyro
 from ..statistics import CHANNEL_NAMES, NoiseStudy
 from .style import gyro_colour
@@ -145,7 +145,7 @@ def _law(options: SimOptions, tex: bool = False) -> str:
 
 
 def _paper_sentence(claim_id: str) -> str:
-    return next(r["sentence"] for r in load_published() if r["id"] == claim_id)
+    return paper.claims()[claim_id].sentence
 
 
 def noise_markdown(studies: Mapping[str, NoiseStudy]) -> str:
@@ -207,7 +207,7 @@ def noise_markdown(studies: Mapping[str, NoiseStudy]) -> str:
             f"noise densities: FOG {dens['FOG']:g}, MEMS {dens['MEMS']:g} (deg/s)/sqrt(Hz)) and "
             f"the laser lies {ol:.2f} orders of magnitude below the smaller of the two, against "
             f"the paper's "
-            f"{published_value('claim.noise_orders'):g}: "
+            f"{paper.claims()['claim.noise_orders'].value:g}: "
             f"\"{_paper_sentence('claim.noise_orders')}\"")
     return "\n".join(lines)
 

@@ -1,0 +1,652 @@
+"""Error budgets of datasheet gyros, alone and side by side: rows, text, figures.
+
+Presentation of gyro_attitude.budget. Rows and text read the fields of Budget, SummaryRow and
+Comparison; every number in the text is computed from them, and a zero never prints as "-0".
+
+API
+---
+SOURCE_NAMES, PLOT_LABELS
+    How the error sources are named in text and on plots.
+format_duration
+    A duration for people: "0.09 s", "6.7 min", "2.3 h", "14 d", "never".
+conditions_markdown
+    The conditions a budget (or several computed alike) actually used.
+budget_rows, budget_markdown
+    Result rows (quantity, value, unit) of results/budget-<name>.csv, and the computed
+    "what we see" text.
+plot_budget
+    Log bars per horizon (closed form and simulation), error vs time, and the Allan deviation
+    of the same gyro when its check is given.
+summary_rows, summary_markdown, summary_conclusion
+    The closed-form summary of several gyros, rates and bias corrections; the paper's
+    recommendation against it.
+comparison_rows, comparison_columns, comparison_markdown, plot_comparison
+    Several gyros side by side: one table row per gyro, the computed verdict, one figure.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Sequence
+
+import matplotlib.pyplot as plt
+import numpy as np
+from matplotlib.patches import Patch
+
+from ..allan import GyroCheck
+from ..budget import (COMBINE_RULES, KEYS, MAX_TIME_S, RANDOM_SOURCES, SOURCES, Budget,
+                      Comparison, SummaryRow, horizon_label, threshold_label)
+from ..sensors import accel_sensitivity_rps_per_ms2, bias_rps, scale_factor_error
+from ..units import RAD
+from .allan import conditions_text as allan_conditions
+from .allan import draw_check, fmt, ident, log_axes
+from .style import SOURCE_COLOURS, gyro_colour
+
+__all__ = ["SOURCE_NAMES", "PLOT_LABELS", "format_duration", "conditions_markdown",
+           "budget_rows", "budget_markdown", "plot_budget", "summary_rows", "summary_markdown",
+           "summary_conclusion", "comparison_rows", "comparison_columns", "comparison_markdown",
+           "plot_comparison"]
+
+SOURCE_NAMES = {"bias": "bias", "accel": "acceleration sensitivity",
+                "scale_factor": "scale-factor error", "noise": "white noise",
+                "rate_random_walk": "rate random walk", "bias_instability": "bias instability",
+                "none": "none"}
+PLOT_LABELS = {"bias": "bias $B$", "accel": "acceleration $S a_r$",
+               "scale_factor": r"scale factor $\omega_i \Delta K/K$",
+               "noise": "white noise (angle random walk)",
+               "rate_random_walk": "rate random walk", "bias_instability": "bias instability",
+               "total": "total"}
+_COLOURS = {**SOURCE_COLOURS, "total": SOURCE_COLOURS["all"]}
+_UNITS = {s: "deg (1 sigma)" for s in RANDOM_SOURCES + ("random", "random_long_fs")}
+
+
+def format_duration(t_s: float) -> str:
+    """A duration for people: "0.09 s", "12 s", "6.7 min", "2.3 h", "14 d", "never"."""
+    if t_s is None or (isinstance(t_s, float) and math.isnan(t_s)):
+        return "n/a"
+    if math.isinf(t_s):
+        return "never"
+    if t_s < 60:
+        return f"{fmt(t_s, '.2g')} s" if t_s < 10 else f"{t_s:.0f} s"
+    if t_s < 3600:
+        return f"{t_s / 60:.2g} min"
+    if t_s < 86400 * 2:
+        return f"{t_s / 3600:.2g} h"
+    if t_s < 86400 * 365.25 * 2:
+        return f"{t_s / 86400:.3g} d"
+    return f"{t_s / (86400 * 365.25):.3g} years"
+
+
+def _prefix(b: Budget) -> str:
+    return "budget." + ident(b.output_name)
+
+
+# --------------------------------------------------------------------------- one budget
+
+def conditions_markdown(b: Budget, check: GyroCheck | None = None) -> str:
+    """The conditions the budget actually used, as Markdown (one paragraph)."""
+    o = b.options
+    update = ("exact quaternion update" if o.taylor_order is None
+              else f"Taylor-truncated update of order {o.taylor_order}")
+    conv = {k: v for k, v in o.differences().items()
+            if k not in ("fs_hz", "minor_steps", "taylor_order", "coning", "seed")}
+    conv_txt = ("the package's default conventions" if not conv else
+                "conventions as the defaults except " + ", ".join(
+                    f"{k} = {v!r}" for k, v in conv.items()))
+    s = b.settings
+    sim = ("closed form only (simulate_max_s = 0)" if b.simulated_span_s == 0 else
+           f"simulated up to {format_duration(s['simulate_max_s'])}: at {fmt(o.fs_hz, 'g')} Hz "
+           f"up to {format_duration(s['noise_fs_max_s'])}"
+           + (f", at {fmt(b.long_fs_hz, 'g')} Hz beyond (the random terms in one batch)"
+              if b.long_fs_hz is not None else "")
+           + f"; {b.noise_runs} realisations per random batch")
+    text = (f"**Conditions of this run.** omega_i = {fmt(b.rate_dps, 'g')} deg/s (roll), "
+            f"a_r = {fmt(b.accel_ms2, 'g')} m/s^2, total = {b.rule} "
+            f"({COMBINE_RULES[b.rule].split(':')[0]}) with n_sigma = {fmt(b.n_sigma, 'g')}; "
+            f"{o.minor_steps} minor steps per update, {update}, coning "
+            f"{'on' if o.coning else 'off'}, seed {o.seed}; {conv_txt}; {sim}.")
+    if check is not None:
+        text += f" Allan deviation record: {allan_conditions([check])}."
+    return text
+
+
+def budget_rows(b: Budget) -> list[dict]:
+    """Rows (quantity, value, unit) for report.results.write_table.
+
+    budget.<name>.<key>.<t10s>_closed_form / _simulated (key in budget.KEYS; signed for the
+    deterministic sources, 1-sigma for the random ones, the combined total), <source>.<t10s>
+    _share / _share_simulated, random.<t10s>_simulated_low_fs, time_to_<0.1deg>_s (+
+    _simulated; inf: never, nan: not reached within the simulated span), and the envelope's
+    settings and coefficients.
+    """
+    p = _prefix(b)
+    rows = []
+
+    def add(q, v, unit):
+        rows.append(dict(quantity=f"{p}.{q}", value=float(v) + 0.0, unit=unit))
+
+    add("rate_dps", b.rate_dps, "deg/s")
+    add("accel_ms2", b.accel_ms2, "m/s^2")
+    add("n_sigma", b.n_sigma, "1")
+    add("drift_dps", b.drift_dps, "deg/s")
+    add("arw_deg_per_rts", b.arw_deg_per_rts, "deg/sqrt(s)")
+    for i, h in enumerate(b.horizons_s):
+        lab = horizon_label(h)
+        for key in KEYS:
+            unit = _UNITS.get(key, "deg")
+            add(f"{key}.{lab}_closed_form", b.closed_form[key][i], unit)
+            add(f"{key}.{lab}_simulated", b.simulated[key][i], unit)
+        for s in SOURCES:
+            add(f"{s}.{lab}_share", b.shares_closed_form[s][i], "1")
+            add(f"{s}.{lab}_share_simulated", b.shares_simulated[s][i], "1")
+        if b.long_fs_hz is not None:
+            add(f"random.{lab}_simulated_low_fs", b.simulated["random_long_fs"][i],
+                f"deg (1 sigma, {fmt(b.long_fs_hz, 'g')} Hz)")
+    for x, t, ts in zip(b.thresholds_deg, b.time_to_s, b.time_to_s_simulated):
+        add(f"time_to_{threshold_label(x)}_s", t, "s")
+        add(f"time_to_{threshold_label(x)}_s_simulated", ts, "s")
+    add("simulated_span_s", b.simulated_span_s, "s")
+    return rows
+
+
+def _deg(v: float) -> str:
+    return "n/a" if np.isnan(v) else fmt(v, ".3g")
+
+
+def _dominance_text(b: Budget) -> str:
+    parts = []
+    for j, (src, t0, t1) in enumerate(b.dominance):
+        if j == 0:
+            parts.append(f"the {SOURCE_NAMES[src]} dominates"
+                         + (f" until {format_duration(t1)}" if len(b.dominance) > 1 else
+                            f" from {format_duration(t0)} to {format_duration(t1)}"))
+        elif j < len(b.dominance) - 1:
+            parts.append(f"then the {SOURCE_NAMES[src]} until {format_duration(t1)}")
+        else:
+            parts.append(f"then the {SOURCE_NAMES[src]} (to {format_duration(t1)} at least)")
+    return ", ".join(parts)
+
+
+def budget_markdown(b: Budget) -> str:
+    """The computed "what we see": budget table, dominant sources, agreement, crossing times."""
+    shown = [s for s in SOURCES if np.any(b.closed_form[s] != 0)]
+    zero = [s for s in SOURCES if s not in shown]
+    lines = [f"**{b.name}**, omega_i = {fmt(b.rate_dps, 'g')} deg/s (roll), a_r = "
+             f"{fmt(b.accel_ms2, 'g')} m/s^2; total = {COMBINE_RULES[b.rule].split(':')[0]} "
+             f"with n_sigma = {fmt(b.n_sigma, 'g')}.", "",
+             "| horizon | " + " | ".join(f"{SOURCE_NAMES[s]} CF / sim [deg]" for s in shown)
+             + " | total CF / sim [deg] | dominant (share) |",
+             "|---" * (len(shown) + 3) + "|"]
+    for i, h in enumerate(b.horizons_s):
+        cells = [f"{_deg(b.closed_form[s][i])} / {_deg(b.simulated[s][i])}" for s in shown]
+        dom = b.dominant(i)
+        lines.append(f"| {format_duration(h)} | " + " | ".join(cells)
+                     + f" | {_deg(b.closed_form['total'][i])} / {_deg(b.simulated['total'][i])}"
+                     f" | {SOURCE_NAMES[dom]} ({fmt(100 * b.shares_closed_form[dom][i], '.3g')} %)"
+                     " |")
+    lines.append("")
+    lines.append("(random terms: 1-sigma; CF = closed form; sim = simulation, n/a = not "
+                 "simulated" + (f"; exactly zero for this gyro: "
+                                f"{', '.join(SOURCE_NAMES[s] for s in zero)}" if zero else "")
+                 + ".)")
+    lines.append("")
+    det_dev = []
+    for s in ("bias", "accel", "scale_factor", "deterministic"):
+        cfv, smv = b.closed_form[s], b.simulated[s]
+        ok = np.isfinite(smv) & (np.abs(cfv) > 0)
+        if ok.any():
+            det_dev.append(float(np.max(np.abs(smv[ok] / cfv[ok] - 1))))
+        both_zero = np.isfinite(smv) & (cfv == 0)
+        if both_zero.any() and np.any(smv[both_zero] != 0):
+            det_dev.append(float("inf"))
+    if det_dev:
+        lines.append(f"- Deterministic sources: simulation and closed form agree to a relative "
+                     f"{fmt(max(det_dev), '.1e')} at every simulated horizon"
+                     + (" (single-axis rotations commute, so the closed forms are exact)."
+                        if b.conventions.disturbed_axes == (0,) else
+                        " (three disturbed axes: the closed forms are first order only)."))
+    se = 1 / math.sqrt(2 * (b.noise_runs - 1))
+    for s in b.random_present:
+        ok = np.isfinite(b.simulated[s]) & (b.closed_form[s] > 0)
+        if ok.any():
+            ratio = b.simulated[s][ok] / b.closed_form[s][ok]
+            lines.append(f"- {SOURCE_NAMES[s].capitalize()}: simulated std / closed form = "
+                         + ", ".join(fmt(r, ".3f") for r in ratio)
+                         + f" at {', '.join(format_duration(h) for h in b.horizons_s[ok])}; the "
+                         f"standard error of a std from {b.noise_runs} runs is "
+                         f"{fmt(100 * se, '.1f')} %, so the largest deviation is "
+                         f"{fmt(np.max(np.abs(ratio - 1)) / se, '.2g')} standard errors.")
+    if b.long_fs_hz is not None:
+        low = b.closed_form["random_long_fs"]
+        ok = np.isfinite(b.simulated["random_long_fs"]) & (low > 0)
+        ratio = b.simulated["random_long_fs"][ok] / low[ok]
+        long = b.horizons_s > b.settings["noise_fs_max_s"]
+        diff = (float(np.max(np.abs(low[long] / b.closed_form["random"][long] - 1)))
+                if long.any() else float("nan"))
+        lines.append(f"- Random terms at {fmt(b.long_fs_hz, 'g')} Hz instead of "
+                     f"{fmt(b.fs_hz, 'g')} Hz: measured std / closed form at the low rate = "
+                     + ", ".join(fmt(r, ".3f") for r in ratio) + " at "
+                     + ", ".join(format_duration(h) for h in b.horizons_s[ok])
+                     + f" ({fmt(np.max(np.abs(ratio - 1)) / se, '.2g')} standard errors at "
+                     "most)"
+                     + (f"; at the horizons it stands in for (beyond "
+                        f"{format_duration(b.settings['noise_fs_max_s'])}) the closed forms at "
+                        f"the two rates differ by {fmt(diff, '.1e')} relative at most"
+                        if long.any() else "")
+                     + ": the low rate changes nothing but the cost.")
+    for x, t, ts in zip(b.thresholds_deg, b.time_to_s, b.time_to_s_simulated):
+        sim_txt = (f"simulation {format_duration(ts)} ({fmt(ts, '.4g')} s)" if np.isfinite(ts)
+                   else f"not within the simulated {format_duration(b.simulated_span_s)}"
+                   if b.simulated_span_s else "not simulated")
+        when = (f"after {format_duration(t)}** ({fmt(t, '.4g')} s, closed form)"
+                if np.isfinite(t) else
+                f"never** (closed form: not within {format_duration(MAX_TIME_S)})")
+        lines.append(f"- The total passes **{fmt(x, 'g')} deg {when}; {sim_txt}.")
+    lines.append(f"- Over {format_duration(b.curves['t_s'][0])} to "
+                 f"{format_duration(b.curves['t_s'][-1])}: {_dominance_text(b)} (largest "
+                 "closed-form share).")
+    lines.append(f"- Envelope coefficients: deterministic drift {fmt(b.drift_dps, '.3g')} deg/s "
+                 f"= {fmt(b.drift_dps * 3600, '.3g')} deg/h, white noise "
+                 f"{fmt(b.arw_deg_per_rts, '.3g')} deg/sqrt(s) = "
+                 f"{fmt(b.arw_deg_per_rts * 60, '.3g')} deg/sqrt(h).")
+    big = b.closed_form["total"] > 180
+    if big.any():
+        lines.append(f"- From {format_duration(b.horizons_s[big][0])} on the accumulated error "
+                     "exceeds 180 deg: reported as accumulated angle; the attitude itself is "
+                     "then simply lost.")
+    lim = b.spec.range_dps
+    meas = ((b.rate_dps + (bias_rps(b.spec, b.conventions)
+                           + accel_sensitivity_rps_per_ms2(b.spec, b.conventions)
+                           * b.accel_ms2) * RAD)
+            * (1 + scale_factor_error(b.spec, b.conventions)))
+    if abs(meas) > lim:
+        lines.append(f"- The input rate is beyond the gyro's range (+-{fmt(lim, 'g')} deg/s): "
+                     "the simulation saturates, the closed form does not.")
+    return "\n".join(lines)
+
+
+def _headroom(lo: float, hi: float, frac: float) -> tuple[float, float]:
+    """Log-axis limits with the data [lo, hi] in the lower ``frac`` (room for a legend)."""
+    a, z = math.log10(lo), math.log10(hi)
+    return lo, 10 ** (a + (z - a) / frac)
+
+
+def _time_marks(ax, t: np.ndarray) -> None:
+    for tm, lab in ((60, "1 min"), (3600, "1 h"), (86400, "1 day"), (86400 * 365.25, "1 year")):
+        if t[0] < tm < t[-1]:
+            ax.annotate(lab, (tm, 1), xycoords=("data", "axes fraction"), xytext=(2, -10),
+                        textcoords="offset points", fontsize=7.5, color="0.4")
+            ax.axvline(tm, color="0.8", lw=0.6, zorder=0)
+
+
+def _bars(ax, b: Budget, keys: Sequence[str]) -> None:
+    def mag(side, key):
+        tab = b.closed_form if side == "cf" else b.simulated
+        v = np.abs(np.asarray(tab[key], dtype=float))
+        return v * b.n_sigma if key in RANDOM_SOURCES else v
+
+    nh = len(b.horizons_s)
+    w = 0.8 / (2 * len(keys))
+    vals = []
+    for j, key in enumerate(keys):
+        for side, off in (("cf", 0), ("sim", 1)):
+            v = mag(side, key)
+            x = np.arange(nh) - 0.4 + (2 * j + off + 0.5) * w
+            ok = np.isfinite(v) & (v > 0)
+            vals.extend(v[ok])
+            ax.bar(x[ok], v[ok], width=w * 0.95, color=_COLOURS[key] if side == "cf" else "white",
+                   edgecolor=_COLOURS[key], hatch=None if side == "cf" else "////", lw=0.8,
+                   zorder=3)
+    for thr in b.thresholds_deg:
+        ax.axhline(thr, color="0.35", lw=0.8, ls="--", zorder=2)
+        ax.annotate(f"{fmt(thr, 'g')} deg", (1.0, thr), xycoords=("axes fraction", "data"),
+                    xytext=(3, 0), textcoords="offset points", fontsize=7.5, color="0.3",
+                    ha="left", va="center", annotation_clip=False)
+    log_axes(ax, x=False)
+    if vals:
+        ax.set_ylim(*_headroom(min(vals) / 4, max(max(vals), *b.thresholds_deg) * 3, 0.8))
+    ax.set_xticks(np.arange(nh), [f"t = {format_duration(h)}" for h in b.horizons_s])
+    ax.set_xlim(-0.5, nh - 0.5)
+    ax.set_ylabel("|roll error| [deg]")
+    ax.set_title("each source alone: closed form (solid), simulation (hatched)", loc="left")
+    ax.grid(axis="x", visible=False)
+
+
+def plot_budget(b: Budget, check: GyroCheck | None = None, title: str | None = None):
+    """The budget of one gyro, and its Allan deviation beside it when ``check`` is given.
+
+    Left: for each horizon, one pair of bars per source the gyro has (and the total): closed
+    form (solid) and simulation (hatched), log scale. Middle: closed-form |error| of each
+    source and the total vs time, log-log, with the simulated total, the simulated per-source
+    values at the horizons, the thresholds and the crossing times. Right (with ``check``): the
+    gyro's Allan deviation at rest with its read-back terms (report.allan.draw_check).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    shown = [s for s in SOURCES if np.any(b.closed_form[s] != 0)]
+    zero = [s for s in SOURCES if s not in shown]
+    keys = shown + ["total"]
+    n = 3 if check is not None else 2
+    fig, axes = plt.subplots(1, n, figsize=(6.6 * n, 5.3),
+                             gridspec_kw=dict(width_ratios=[1.05, 1, 0.95][:n]))
+    ax, ax2 = axes[0], axes[1]
+    _bars(ax, b, keys)
+    handles = [Patch(facecolor=_COLOURS[k], edgecolor=_COLOURS[k], label=PLOT_LABELS[k]
+                     + (rf" (${fmt(b.n_sigma, 'g')}\sigma$)" if k in RANDOM_SOURCES else ""))
+               for k in keys]
+    handles += [Patch(facecolor="0.6", edgecolor="0.3", label="closed form"),
+                Patch(facecolor="white", edgecolor="0.3", hatch="////", label="simulation")]
+    if zero:
+        handles.append(Patch(facecolor="none", edgecolor="none",
+                             label="zero here: " + ", ".join(SOURCE_NAMES[s] for s in zero)))
+    ax.legend(handles=handles, loc="upper left", ncol=2, fontsize=7)
+
+    c = b.curves
+    t = c["t_s"]
+    for key in shown:
+        y = c[key] * (b.n_sigma if key in RANDOM_SOURCES else 1.0)
+        if np.any(y > 0):
+            ax2.plot(t, np.where(y > 0, y, np.nan), color=_COLOURS[key], lw=1.3,
+                     label=PLOT_LABELS[key])
+    ax2.plot(t, c["total"], color="black", lw=2.6, label=f"total, {b.rule} (closed form)")
+    if c["sim_t_s"].size:
+        ax2.plot(c["sim_t_s"], c["sim_total"], color="0.62", lw=1.3, ls=(0, (4, 3)), zorder=4,
+                 label=f"total (simulation, to {format_duration(b.simulated_span_s)})")
+    for key in shown:
+        v = np.abs(np.asarray(b.simulated[key], dtype=float)) * (
+            b.n_sigma if key in RANDOM_SOURCES else 1.0)
+        ok = np.isfinite(v) & (v > 0)
+        if ok.any():
+            ax2.plot(b.horizons_s[ok], v[ok], "o", ms=5, mfc="white", mec=_COLOURS[key],
+                     mew=1.3, zorder=5)
+    ax2.plot([], [], "o", ms=5, mfc="white", mec="0.3", label="simulation at the horizons")
+    for thr, tt in zip(b.thresholds_deg, b.time_to_s):
+        ax2.axhline(thr, color="0.35", lw=0.8, ls="--")
+        if np.isfinite(tt) and t[0] <= tt <= t[-1]:
+            ax2.axvline(tt, color="0.35", lw=0.8, ls=":")
+            ax2.plot([tt], [thr], "D", color="black", ms=5, zorder=6)
+            ax2.annotate(f"{fmt(thr, 'g')} deg after {format_duration(tt)}", (tt, thr),
+                         xytext=(-6, 6), textcoords="offset points", ha="right", fontsize=8,
+                         bbox=dict(boxstyle="round,pad=0.2", fc="white", ec="none", alpha=0.85))
+    log_axes(ax2)
+    ax2.set_xlim(t[0], t[-1])
+    pos = np.concatenate([c[k][c[k] > 0] for k in shown + ["total"]])
+    ylo = max(pos.min(), np.nanmin(c["total"]) / 300, 1e-12)
+    ax2.set_ylim(*_headroom(ylo, np.nanmax(c["total"]) * 2, 0.75))
+    _time_marks(ax2, t)
+    ax2.set_xlabel("time [s]")
+    ax2.set_ylabel("|roll error| [deg]")
+    ax2.set_title("error vs time, thresholds and crossing times", loc="left")
+    ax2.legend(loc="upper left", fontsize=7)
+    if check is not None:
+        ax3 = axes[2]
+        col = gyro_colour(check.name, 0)
+        draw_check(ax3, check, col)
+        log_axes(ax3)
+        ax3.set_xlabel(r"averaging time $\tau$ [s]")
+        ax3.set_ylabel(r"Allan deviation $\sigma(\tau)$ [deg/s] (at rest)")
+        shown_terms = ", ".join(
+            f"{_sym(term)} {fmt(100 * r.rel_error, '+.1f')} % "
+            f"(tol. {fmt(100 * r.tolerance, '.2g')} %)"
+            for term, r in check.terms.items() if r.visible)
+        ax3.set_title("Allan deviation at rest: read-back / expected - 1", loc="left")
+        ax3.annotate(shown_terms, (0.02, 0.02), xycoords="axes fraction", fontsize=7.5,
+                     color="0.25")
+    fig.suptitle(title or (f"Error budget of the {b.name} gyro: roll rate "
+                           f"{fmt(b.rate_dps, 'g')} deg/s, $a_r$ = {fmt(b.accel_ms2, 'g')} "
+                           "m/s$^2$"))
+    # fixed margins: tight_layout would lay out every tick label once more
+    fig.subplots_adjust(left=0.05 if n == 3 else 0.07, right=0.985, bottom=0.1, top=0.87,
+                        wspace=0.2)
+    return fig
+
+
+def _sym(term: str) -> str:
+    return {"angle_random_walk": "N", "bias_instability": "$B_f$",
+            "rate_random_walk": "K"}[term]
+
+
+# --------------------------------------------------------------------------- summary
+
+def summary_rows(rows: Sequence[SummaryRow]) -> list[dict]:
+    """The summary as result rows: budget.summary.<gyro>.<r10dps>.<case>.<column>."""
+    out = []
+    for r in rows:
+        rate = fmt(r.rate_dps, "g").replace(".", "p")
+        p = f"budget.summary.{ident(r.output_name)}.r{rate}dps.{r.bias_case}"
+        for x, t in zip(r.thresholds_deg, r.time_to_s):
+            out.append(dict(quantity=f"{p}.time_to_{threshold_label(x)}_s", value=float(t),
+                            unit="s"))
+        for x, e in zip(r.at_s, r.error_at_deg):
+            out.append(dict(quantity=f"{p}.error_at_{horizon_label(x)}_deg",
+                            value=float(e) + 0.0, unit="deg"))
+    return out
+
+
+def summary_markdown(rows: Sequence[SummaryRow]) -> str:
+    """The summary as a Markdown table (durations for people, errors in deg)."""
+    if not rows:
+        return ""
+    r0 = rows[0]
+    head = (["gyro", "rate [deg/s]", "bias", "drift [deg/h]"]
+            + [f"time to {fmt(x, 'g')} deg" for x in r0.thresholds_deg]
+            + [f"error after {format_duration(x)} [deg]" for x in r0.at_s]
+            + [f"dominant at {fmt(r0.thresholds_deg[-1], 'g')} deg"])
+    lines = ["| " + " | ".join(head) + " |", "|---" * len(head) + "|"]
+    for r in rows:
+        case = r.bias_case + (f" ({fmt(100 * r.bias_fraction, 'g')} %)"
+                              if r.bias_fraction not in (0.0, 1.0) else "")
+        cells = ([r.gyro, fmt(r.rate_dps, "g"), case, fmt(r.drift_dps * 3600, ".3g")]
+                 + [f"**{format_duration(t)}**" for t in r.time_to_s]
+                 + [fmt(e, ".3g") for e in r.error_at_deg]
+                 + [SOURCE_NAMES[r.dominant_at[-1]]])
+        lines.append("| " + " | ".join(cells) + " |")
+    return "\n".join(lines)
+
+
+def summary_conclusion(rows: Sequence[SummaryRow], threshold_deg: float = 1.0) -> str:
+    """The paper's recommendation (Section 5) against the summary, as computed Markdown.
+
+    "we recommend the usage of optical fiber gyros or gyro laser for the strap-down inertial
+    applications with long duration and high dynamics. For the applications that require a
+    lower precision and are performed at low speed we can use MEMS which previously underwent
+    a bias correction." Reads the rows of summary_table: for the fastest rate with the datasheet
+    bias, how long each gyro stays under threshold_deg and what dominates then; for the slowest
+    rate, the same for every bias case of the MEMS (when it is in the table).
+    """
+    if not rows or threshold_deg not in rows[0].thresholds_deg:
+        return ""
+    i = rows[0].thresholds_deg.index(threshold_deg)
+    rates = sorted({r.rate_dps for r in rows})
+    fast, slow = rates[-1], rates[0]
+    lines = []
+    sheet = sorted([r for r in rows if r.rate_dps == fast and r.bias_case == "datasheet"],
+                   key=lambda r: -r.time_to_s[i])
+    lines.append(f"- At {fmt(fast, 'g')} deg/s with the datasheet bias the roll error stays "
+                 f"under {fmt(threshold_deg, 'g')} deg for: " + "; ".join(
+                     f"{r.gyro} {format_duration(r.time_to_s[i])} "
+                     f"({SOURCE_NAMES[r.dominant_at[i]]} dominates then)" for r in sheet) + ".")
+    mems = [r for r in rows if r.gyro == "MEMS" and r.rate_dps == slow]
+    if mems:
+        lines.append(f"- MEMS at {fmt(slow, 'g')} deg/s: " + "; ".join(
+            f"{r.bias_case} bias ({fmt(100 * r.bias_fraction, 'g')} % of the datasheet maximum) "
+            f"{format_duration(r.time_to_s[i])}, {SOURCE_NAMES[r.dominant_at[i]]} dominating"
+            for r in mems)
+            + f" (at a_r = {fmt(mems[0].accel_ms2, 'g')} m/s^2; a gyro at rest already feels "
+            "1 g).")
+    opt = [r for r in sheet if r.gyro in ("FOG", "laser")]
+    if opt and mems:
+        best_mems = max(r.time_to_s[i] for r in mems)
+        verdicts = []
+        for r in opt:
+            ratio = r.time_to_s[i] / best_mems if best_mems > 0 else float("inf")
+            verdicts.append(f"{r.gyro} at {fmt(fast, 'g')} deg/s lasts {fmt(ratio, '.3g')} x as "
+                            f"long as the best-corrected MEMS at {fmt(slow, 'g')} deg/s")
+        longest = max(opt, key=lambda r: r.time_to_s[i])
+        shortest = min(opt, key=lambda r: r.time_to_s[i])
+        holds = all(r.time_to_s[i] > best_mems for r in opt)
+        lines.append("- " + "; ".join(verdicts) + ". "
+                     + ("So the ranking of the recommendation holds: every optical gyro under "
+                        "dynamics outlasts the bias-corrected MEMS at rest. "
+                        if holds else "So the ranking of the recommendation does **not** hold "
+                        "for every optical gyro. ")
+                     + f"In time: {longest.gyro} keeps {fmt(threshold_deg, 'g')} deg for "
+                     f"{format_duration(longest.time_to_s[i])} at {fmt(fast, 'g')} deg/s"
+                     + (f", {shortest.gyro} for {format_duration(shortest.time_to_s[i])} "
+                        f"(limited by its {SOURCE_NAMES[shortest.dominant_at[i]]})"
+                        if shortest is not longest else "")
+                     + f"; a bias-corrected MEMS for {format_duration(best_mems)} at "
+                     f"{fmt(slow, 'g')} deg/s.")
+    return "\n".join(lines)
+
+
+# --------------------------------------------------------------------------- comparison
+
+def _dominant_at(b: Budget, t_s: float) -> str:
+    if not np.isfinite(t_s):
+        return "none"
+    for src, t0, t1 in b.dominance:
+        if t_s <= t1:
+            return src
+    return b.dominance[-1][0] if b.dominance else "none"
+
+
+def comparison_columns(cmp: Comparison) -> list[str]:
+    """The columns of the comparison table, in order."""
+    b0 = cmp.budgets[0]
+    cols = ["gyro", "file", "rate_dps", "accel_ms2", "rule", "n_sigma"]
+    for x in cmp.thresholds_deg:
+        lab = threshold_label(x)
+        cols += [f"time_to_{lab}_s", f"time_to_{lab}_s_simulated", f"rank_at_{lab}",
+                 f"dominant_at_{lab}"]
+    cols += [f"total_at_{horizon_label(h)}_deg" for h in b0.horizons_s]
+    return cols
+
+
+def comparison_rows(cmp: Comparison) -> list[dict]:
+    """One row per gyro (columns comparison_columns): times to each threshold, their rank,
+    what dominates then, and the closed-form total at each horizon."""
+    rank = [{j: r + 1 for r, j in enumerate(order)} for order in cmp.ranking]
+    rows = []
+    for j, b in enumerate(cmp.budgets):
+        row = dict(gyro=b.name, file=b.output_name, rate_dps=b.rate_dps,
+                   accel_ms2=b.accel_ms2, rule=b.rule, n_sigma=b.n_sigma)
+        for i, x in enumerate(cmp.thresholds_deg):
+            lab = threshold_label(x)
+            row[f"time_to_{lab}_s"] = float(b.time_to_s[i])
+            row[f"time_to_{lab}_s_simulated"] = float(b.time_to_s_simulated[i])
+            row[f"rank_at_{lab}"] = rank[i][j]
+            row[f"dominant_at_{lab}"] = _dominant_at(b, b.time_to_s[i])
+        for i, h in enumerate(b.horizons_s):
+            row[f"total_at_{horizon_label(h)}_deg"] = float(b.closed_form["total"][i]) + 0.0
+        rows.append(row)
+    return rows
+
+
+def comparison_markdown(cmp: Comparison) -> str:
+    """The side-by-side table and the computed verdict, as Markdown."""
+    b0 = cmp.budgets[0]
+    head = (["gyro", "file"] + [f"time to {fmt(x, 'g')} deg" for x in cmp.thresholds_deg]
+            + [f"total after {format_duration(h)} [deg]" for h in b0.horizons_s]
+            + [f"dominant at {fmt(cmp.thresholds_deg[-1], 'g')} deg"])
+    lines = ["| " + " | ".join(head) + " |", "|---" * len(head) + "|"]
+    for b in cmp.budgets:
+        lines.append("| " + " | ".join(
+            [b.name, f"`{b.output_name}`"]
+            + [f"**{format_duration(t)}**" for t in b.time_to_s]
+            + [fmt(v, ".3g") for v in b.closed_form["total"]]
+            + [SOURCE_NAMES[_dominant_at(b, b.time_to_s[-1])]]) + " |")
+    lines.append("")
+    for i, x in enumerate(cmp.thresholds_deg):
+        order = [cmp.budgets[j] for j in cmp.ranking[i]]
+        best, worst = order[0], order[-1]
+        if len(order) > 1:
+            ratio = (best.time_to_s[i] / worst.time_to_s[i]
+                     if worst.time_to_s[i] > 0 else float("inf"))
+            lines.append(
+                f"- Under {fmt(x, 'g')} deg the longest is the **{best.name}** "
+                f"({format_duration(best.time_to_s[i])}, limited by its "
+                f"{SOURCE_NAMES[_dominant_at(best, best.time_to_s[i])]}), then "
+                + ", ".join(f"{b.name} {format_duration(b.time_to_s[i])}" for b in order[1:])
+                + (f"; the {best.name} lasts {fmt(ratio, '.3g')} x as long as the {worst.name}"
+                   if np.isfinite(ratio) else "") + ".")
+    lines.append(f"- Conditions shared by every gyro: omega_i = {fmt(b0.rate_dps, 'g')} deg/s, "
+                 f"a_r = {fmt(b0.accel_ms2, 'g')} m/s^2, total = {b0.rule} with n_sigma = "
+                 f"{fmt(b0.n_sigma, 'g')} (closed form; the simulated crossing times are in the "
+                 "table file).")
+    return "\n".join(lines)
+
+
+def plot_comparison(cmp: Comparison, title: str | None = None):
+    """Several gyros on one figure: total error vs time, and the times to each threshold.
+
+    Left: the closed-form total of each gyro vs time (log-log), the thresholds dashed, each
+    crossing marked and labelled. Right: the times to each threshold as horizontal log bars,
+    one group per threshold, the gyros in the order given.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    fig, (ax, ax2) = plt.subplots(1, 2, figsize=(13.5, 5.4),
+                                  gridspec_kw=dict(width_ratios=[1.35, 1]))
+    t_lo = min(b.curves["t_s"][0] for b in cmp.budgets)
+    t_hi = max(b.curves["t_s"][-1] for b in cmp.budgets)
+    y_all = []
+    markers = ("D", "o", "s", "^", "v", "P")
+    for j, b in enumerate(cmp.budgets):
+        col = gyro_colour(b.name, j)
+        c = b.curves
+        ax.plot(c["t_s"], c["total"], color=col, lw=2.0,
+                label=f"{b.name} ({b.output_name})")
+        y_all.append(c["total"][c["total"] > 0])
+        for i, (thr, tt) in enumerate(zip(b.thresholds_deg, b.time_to_s)):
+            if np.isfinite(tt):
+                ax.plot([tt], [thr], markers[i % len(markers)], color=col, mec="black", ms=6,
+                        zorder=6)
+                ax.annotate(format_duration(tt), (tt, thr), xytext=(4, -11 - 9 * (j % 3)),
+                            textcoords="offset points", fontsize=7.5, color=col)
+    for i, thr in enumerate(cmp.thresholds_deg):
+        ax.axhline(thr, color="0.35", lw=0.8, ls="--")
+        ax.annotate(f"{fmt(thr, 'g')} deg", (0.0, thr), xycoords=("axes fraction", "data"),
+                    xytext=(3, 3), textcoords="offset points", fontsize=7.5, color="0.3")
+    log_axes(ax)
+    ax.set_xlim(t_lo, t_hi)
+    y = np.concatenate(y_all)
+    ax.set_ylim(*_headroom(max(y.min(), y.max() * 1e-8), y.max() * 2, 0.8))
+    _time_marks(ax, np.array([t_lo, t_hi]))
+    ax.set_xlabel("time [s]")
+    ax.set_ylabel("|roll error| [deg], closed-form total")
+    ax.set_title("total error vs time; markers: the times to each threshold", loc="left")
+    ax.legend(loc="upper left", fontsize=7.5)
+
+    n = len(cmp.budgets)
+    h = 0.8 / n
+    finite = [t for b in cmp.budgets for t in b.time_to_s if np.isfinite(t) and t > 0]
+    right = max(finite) * 20 if finite else 10.0
+    for j, b in enumerate(cmp.budgets):
+        col = gyro_colour(b.name, j)
+        for i, tt in enumerate(b.time_to_s):
+            yv = i - 0.4 + (j + 0.5) * h
+            val = tt if np.isfinite(tt) else right
+            ax2.barh(yv, val, height=h * 0.9, color=col if np.isfinite(tt) else "white",
+                     edgecolor=col, hatch=None if np.isfinite(tt) else "////", zorder=3)
+            ax2.annotate(format_duration(tt), (val, yv), xytext=(3, 0),
+                         textcoords="offset points", va="center", fontsize=7.5)
+    log_axes(ax2, y=False)
+    if finite:
+        ax2.set_xlim(min(finite) / 5, right * 10)
+    ax2.set_yticks(range(len(cmp.thresholds_deg)),
+                   [f"to {fmt(x, 'g')} deg" for x in cmp.thresholds_deg])
+    ax2.invert_yaxis()
+    ax2.set_xlabel("time until the total reaches the threshold [s]")
+    ax2.set_title("time to each threshold (longer is better)", loc="left")
+    ax2.grid(axis="y", visible=False)
+    _time_marks(ax2, np.array(ax2.get_xlim()))
+    b0 = cmp.budgets[0]
+    fig.suptitle(title or (f"{n} gyros side by side: roll rate {fmt(b0.rate_dps, 'g')} deg/s, "
+                           f"$a_r$ = {fmt(b0.accel_ms2, 'g')} m/s$^2$, total = {b0.rule}"))
+    fig.subplots_adjust(left=0.06, right=0.97, bottom=0.1, top=0.89, wspace=0.2)
+    return fig
