@@ -14,7 +14,9 @@ anything else that changes from run to run, so that re-running leaves `git statu
 
 import argparse
 import os
+import shutil
 import sys
+import tempfile
 import time
 from pathlib import Path
 
@@ -55,6 +57,10 @@ def main(argv=None):
     t0 = time.perf_counter()
     config = Config()
     config.KernelManager.transport = "ipc"
+    # IPC sockets are files named <ip>-<n>: each run gets its own folder, so that two notebooks
+    # run in parallel (make -j2) never pick the same socket
+    sockets = tempfile.mkdtemp(prefix="gyro-attitude-kernel-")
+    config.KernelManager.ip = os.path.join(sockets, "kernel-ipc")
     # the kernel's own log (e.g. "KeyboardInterrupt caught in kernel" when it is shut down) is
     # not the notebook's: errors in cells reach us as papermill exceptions, reported below
     config.NotebookClient.extra_arguments = ["--IPKernelApp.log_level=CRITICAL"]
@@ -73,6 +79,7 @@ def main(argv=None):
     finally:
         if tmp.exists():
             tmp.unlink()
+        shutil.rmtree(sockets, ignore_errors=True)
     print(f"[done] {dst} in {time.perf_counter() - t0:.1f} s", flush=True)
     return 0
 
