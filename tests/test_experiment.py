@@ -269,3 +269,15 @@ def test_sim_options_from_mapping_and_differences():
                               ({}, {"bias_fraction": "1"}, "bias_fraction")]:
         with pytest.raises(ValueError, match=match):
             SimOptions.from_mapping(opts, conv)
+
+
+def test_final_only_keeps_the_same_final_values_bit_for_bit():
+    prof = np.broadcast_to(constant_profile([10.0, -3.0, 5.0], 0.5), (3, 500, 3))
+    for p in (prof, np.stack([constant_profile(r, 0.5) for r in (1.0, 2.0, 3.0)])):
+        full = simulate("MEMS", p, 10.0, options=SimOptions(seed=4))
+        last = simulate("MEMS", p, 10.0, options=SimOptions(seed=4), final_only=True)
+        assert last.error_deg.shape == (3, 1, 3) and last.t_s.shape == (1,)
+        assert last.t_s[0] == full.t_s[-1]
+        assert last.error_deg.tobytes() == full.error_deg[:, -1:].tobytes()
+        assert last.clean_deg[:, -1].tobytes() == full.clean_deg[:, -1].tobytes()
+        assert_array_equal(last.final_roll_error_deg, full.final_roll_error_deg)

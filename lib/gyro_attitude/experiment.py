@@ -328,7 +328,7 @@ def simulate(gyro: "str | GyroSpec | Mapping", rate_dps: np.ndarray,
              accel_ms2: "float | np.ndarray" = 0.0, sources: ErrorSources = ErrorSources(),
              options: SimOptions = SimOptions(),
              rng: "int | np.random.Generator | np.random.SeedSequence | None" = None,
-             keep_measured: bool = False) -> ErrorRun:
+             keep_measured: bool = False, final_only: bool = False) -> ErrorRun:
     """The experiment of Fig. 4 for a batch of rate profiles.
 
     Parameters
@@ -348,6 +348,10 @@ def simulate(gyro: "str | GyroSpec | Mapping", rate_dps: np.ndarray,
         Overrides options.seed for the noise (the ensembles pass one per chunk).
     keep_measured : bool
         Also return the gyro output.
+    final_only : bool
+        Keep only the attitude at the end of the run: t_s and the angle arrays have one time
+        (n_updates + 1 replaced by 1) and the Euler angles of the other updates are not computed.
+        The final values are the same, bit for bit.
 
     Returns
     -------
@@ -367,20 +371,23 @@ def simulate(gyro: "str | GyroSpec | Mapping", rate_dps: np.ndarray,
     rate_rps = rate * DEG
     seed = options.seed if rng is None else rng
     measured = measure(spec, rate_rps, accel_ms2, fs, sources, options.conventions, seed)
-    q_dist = attitude.integrate(measured * dt, steps, order, coning)
+    keep = slice(-1, None) if final_only else slice(None)
+    q_dist = attitude.integrate(measured * dt, steps, order, coning)[..., keep, :]
     lead = rate.shape[:-2]
     flat = rate.reshape((-1,) + rate.shape[-2:])
     if flat.shape[0] > 1 and np.array_equal(flat, np.broadcast_to(flat[:1], flat.shape)):
         # every run has the same true profile (noise ensembles): integrate it once
         q_one = attitude.integrate(flat[0] * DEG * dt, steps, order, coning)
-        q_clean = np.broadcast_to(q_one, lead + q_one.shape)
+        n_times = q_one.shape[-2]
+        q_one = q_one[..., keep, :]
         clean = np.broadcast_to(attitude.quat_to_euler(q_one) * RAD, lead + q_one.shape[:-1]
                                 + (3,))
     else:
         q_clean = attitude.integrate(rate_rps * dt, steps, order, coning)
-        clean = attitude.quat_to_euler(q_clean) * RAD
+        n_times = q_clean.shape[-2]
+        clean = attitude.quat_to_euler(q_clean[..., keep, :]) * RAD
     dist = attitude.quat_to_euler(q_dist) * RAD
-    t = np.arange(q_clean.shape[-2]) * steps * dt
+    t = (np.arange(n_times) * steps * dt)[keep]
     settings = dict(gyro=spec.name, sources=sources, options=options, seed=seed)
     return ErrorRun(t, clean, dist, attitude.wrap_deg(clean - dist),
                     measured * RAD if keep_measured else None, settings)

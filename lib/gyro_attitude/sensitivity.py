@@ -422,7 +422,7 @@ def ensemble_roll_deg(gyro: "str | GyroSpec | Mapping", rate_dps: "float | Seque
     profile = constant_profile(rate_dps, duration_s, options.fs_hz)
     batch = np.broadcast_to(profile, (n_runs,) + profile.shape)
     run = simulate(gyro, batch, accel_ms2, sources, options,
-                   rng=options.seed if rng is None else rng)
+                   rng=options.seed if rng is None else rng, final_only=True)
     return np.asarray(run.final_roll_error_deg, dtype=float).reshape(n_runs)
 
 
@@ -622,7 +622,7 @@ class _Evaluator:
             profile = np.stack([constant_profile(_case(m).rate_dps, t, opts.fs_hz)
                                 for m in members])
             accel = np.array([_case(m).accel_ms2 for m in members])[:, None]
-            run = simulate(c.gyro, profile, accel, c.sources, opts)
+            run = simulate(c.gyro, profile, accel, c.sources, opts, final_only=True)
             for m, v in zip(members, np.atleast_1d(run.final_roll_error_deg)):
                 self.cache[("sim", m, opts)] = float(v)
         return self.cache[key]
