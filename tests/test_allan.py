@@ -332,6 +332,44 @@ def test_plot_adev(checks, shipped):
     assert report_allan.fmt(-0.0) == "0" and report_allan.fmt(-1e-9, ".2f") == "0.00"
 
 
+
+def test_cached_edf_and_interval_are_allantools_own():
+    # the edf and confidence factors are cached per (noise type, m, N): the same numbers as
+    # allantools gives when asked directly
+    import allantools
+    rate = allan.stationary_output("FOG", 20.0, options=OPTS.replace(seed=2))
+    for alpha in (0, -1, -2):
+        c = allan.overlapping_adev(rate, FS_HZ, alpha=alpha)
+        m = np.round(c.taus_s * FS_HZ).astype(int)
+        edf = [allantools.edf_greenhall(alpha=alpha, d=2, m=int(mj), N=rate.size + 1,
+                                        overlapping=True) for mj in m]
+        np.testing.assert_array_equal(c.edf, edf)
+        lo, hi = np.array([allantools.confidence_interval(1.0, e, ci=c.ci) for e in edf]).T
+        np.testing.assert_array_equal(c.ci_low_dps, c.adev_dps * lo)
+        np.testing.assert_array_equal(c.ci_high_dps, c.adev_dps * hi)
+
+
+def test_log_axes_labels_and_minor_ticks():
+    import matplotlib.pyplot as plt
+    fig, (wide, narrow) = plt.subplots(1, 2, figsize=(16, 8))   # room for a label per decade
+    for ax, lim in ((wide, (1e-3, 1e3)), (narrow, (1.0, 100.0))):
+        report_allan.log_axes(ax)
+        ax.plot(lim, lim)
+        ax.set_xlim(*lim)
+        ax.set_ylim(*lim)
+    fig.canvas.draw()
+    labels = [t.get_text() for t in wide.get_xticklabels() if t.get_text()]
+    assert {"10\u207b\u00b3", "10\u2070", "10\u00b3"} <= set(labels)   # 1e-3, 1, 1e3
+    assert not any("$" in s for s in labels)        # plain text, no mathtext
+    # six decades: no minor ticks; two decades: 2..9 in each
+    assert wide.xaxis.get_minorticklocs().size == 0
+    minor = narrow.xaxis.get_minorticklocs()
+    assert_allclose(minor[(minor > 1) & (minor < 100)],
+                    np.concatenate([np.arange(2, 10), 10 * np.arange(2, 10)]), rtol=1e-12)
+    assert all(t.get_text() == "" for t in narrow.xaxis.get_minorticklabels())
+    plt.close(fig)
+
+
 # --------------------------------------------------------------------------- bad inputs
 
 @pytest.mark.parametrize("call, name", [

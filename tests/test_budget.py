@@ -484,3 +484,51 @@ def test_make_budget_two_datasheets_one_with_a_space(tmp_path):
     assert list(table["file"]) == ["my_gyro", "yes"]
     assert list(table["gyro"]) == ["tactical FOG", "example_tactical"]
     assert not (ROOT / "figures" / "budget-my_gyro.png").exists()
+
+
+# --------------------------------------------------------------------------- speed, same numbers
+
+def test_white_noise_batch_in_pieces_is_bit_identical(monkeypatch):
+    # white noise alone: a batch simulated in pieces draws the same numbers in the same order,
+    # so the std over the runs is the same to the last bit
+    spec = get_gyro("MEMS")
+    opts = OPTS.replace(fs_hz=8.0)
+
+    def batch():
+        return budget._random_batch(spec, budget._RANDOM_ALL, 10.0, 10.0, 60.0, opts, 7,
+                                    np.random.default_rng(3))
+
+    monkeypatch.setattr(budget, "_PIECE_SAMPLES", 10 ** 9)
+    t_whole, whole = batch()
+    monkeypatch.setattr(budget, "_PIECE_SAMPLES", 2 * 480)     # two runs of 480 samples
+    t_pieces, pieces = batch()
+    np.testing.assert_array_equal(t_pieces, t_whole)
+    np.testing.assert_array_equal(pieces, whole)
+    assert budget._white_noise_only(spec, budget._RANDOM_ALL)
+    assert not budget._white_noise_only(sensors.resolve_gyro("tactical_fog"), budget._RANDOM_ALL)
+
+
+@pytest.mark.parametrize("gyro", ["MEMS", "FOG", "tactical_fog", "consumer_mems"])
+def test_crossing_refinement_matches_brent(gyro):
+    # an independent root finder (scipy's Brent) on the same closed-form envelope
+    from scipy.optimize import brentq
+    spec = sensors.resolve_gyro(gyro)
+    times = budget.crossing_time_s(spec, 10.0, 10.0, budget.THRESHOLDS_DEG, options=OPTS)
+    for thr, t in zip(budget.THRESHOLDS_DEG, times):
+        def f(x):
+            e = budget.closed_form_errors(spec, 10.0, 10.0, [x], OPTS)
+            return budget.combine(e)[0] - thr
+        ref = brentq(f, t / 2, t * 2, xtol=1e-300, rtol=4 * np.finfo(float).eps)
+        # both to machine precision: a few ulps apart at most
+        assert t == pytest.approx(ref, rel=1e-14)
+
+
+def test_bias_instability_closed_form_is_exactly_zero_without_one():
+    t = np.array([0.0, 1.0, 10.0, 3600.0, 1e12])
+    e = budget.closed_form_errors("MEMS", 10.0, 10.0, t, OPTS)
+    assert np.all(e["bias_instability"] == 0.0)
+    spec = sensors.resolve_gyro("tactical_fog")
+    e = budget.closed_form_errors(spec, 10.0, 10.0, t, OPTS)
+    np.testing.assert_array_equal(e["bias_instability"], closed_form.bias_instability_angle_std_deg(
+        spec, t, OPTS.fs_hz, OPTS.conventions) + 0.0)
+    assert np.all(e["bias_instability"][1:] > 0)

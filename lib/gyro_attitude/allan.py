@@ -80,6 +80,7 @@ TermReadback, GyroCheck, check_gyro
 from __future__ import annotations
 
 import dataclasses
+import functools
 import math
 from dataclasses import dataclass
 from typing import Mapping
@@ -309,6 +310,20 @@ def _alphas(alpha, n_taus: int) -> np.ndarray:
     return a.astype(int)
 
 
+@functools.lru_cache(maxsize=4096)
+def _edf(alpha: int, m: int, n_phase: int) -> float:
+    """Greenhall's edf of the overlapping ADEV (cached: records of one length share them)."""
+    return float(_allantools().edf_greenhall(alpha=alpha, d=2, m=m, N=n_phase,
+                                             overlapping=True))
+
+
+@functools.lru_cache(maxsize=4096)
+def _ci_factors(edf: float, ci: float) -> tuple:
+    """(low, high) chi-square interval factors of a unit ADEV for edf and level ci (cached)."""
+    lo, hi = _allantools().confidence_interval(1.0, edf, ci=ci)
+    return float(lo), float(hi)
+
+
 def overlapping_adev(rate_dps, fs_hz: float, taus_s=None, ci: float = ONE_SIGMA_CI,
                      alpha=0) -> AdevCurve:
     """Overlapping Allan deviation of a rate record, with edf and confidence interval.
@@ -356,10 +371,8 @@ def overlapping_adev(rate_dps, fs_hz: float, taus_s=None, ci: float = ONE_SIGMA_
             raise RuntimeError("allantools.oadev returned other averaging times than asked for")
         adev[:, j] = dev
     # n rate samples integrate to n + 1 phase (angle) samples
-    edf = np.array([at.edf_greenhall(alpha=int(a), d=2, m=int(mj), N=n + 1,
-                                     overlapping=True) for a, mj in zip(alphas, m)],
-                   dtype=float)
-    lo_f, hi_f = np.array([at.confidence_interval(1.0, e, ci=ci) for e in edf]).T
+    edf = np.array([_edf(int(a), int(mj), n + 1) for a, mj in zip(alphas, m)], dtype=float)
+    lo_f, hi_f = np.array([_ci_factors(float(e), ci) for e in edf]).T
     adev_dps = adev * RAD
     if r.ndim == 1:
         adev_dps = adev_dps[:, 0]

@@ -41,9 +41,9 @@ terms B k and S a_r k are second order and are in D but in no source's share.
 
 Times to a threshold. The first time the total reaches it, found numerically: the envelope on a
 log grid of times from 1e-9 s to MAX_TIME_S (40 points per decade), the first grid interval
-that brackets the threshold, then Brent's method to machine precision (every part of the
-envelope grows with t, so the first bracket holds the first crossing). inf: not within
-MAX_TIME_S.
+that brackets the threshold, then that interval cut into 64 equal parts, again and again, to
+machine precision (every part of the envelope grows with t, so the first bracket holds the
+first crossing). inf: not within MAX_TIME_S.
 
 Simulation. One noise-free run per deterministic source (and one with all three), constant roll
 rate, at fs_hz up to noise_fs_max_s and at long_fs_hz up to simulate_max_s (a source whose
@@ -165,11 +165,14 @@ CORRECTED_BIAS_FRACTION = 0.01
 EXAMPLE_GYRO_JSON = "example_gyro.json"
 # Batches of random runs are split so one simulate() call holds at most this many samples.
 _MAX_BATCH_SAMPLES = 2_000_000
+# ... and with the white noise alone simulated in pieces of at most this many (_random_batch)
+_PIECE_SAMPLES = 1_000_000
 _DETERMINISTIC_RUNS = {"bias": ErrorSources.only("bias"), "accel": ErrorSources.only("accel"),
                        "scale_factor": ErrorSources.only("scale_factor"),
                        "deterministic": ErrorSources.only("bias", "accel", "scale_factor")}
 _RANDOM_ALL = ErrorSources.only(*RANDOM_SOURCES)
 _GRID_PER_DECADE = 40
+_REFINE_POINTS = 65
 
 
 def example_gyro_path() -> Path:
@@ -373,7 +376,9 @@ def closed_form_errors(gyro, rate_dps: float, accel_ms2: float, t_s,
             spec, rate_dps, accel_ms2, t, ErrorSources.only(*DETERMINISTIC_SOURCES), conv),
         "noise": closed_form.noise_angle_std_deg(spec, t, fs, conv),
         "rate_random_walk": closed_form.rate_random_walk_angle_std_deg(spec, t, fs, conv),
-        "bias_instability": closed_form.bias_instability_angle_std_deg(spec, t, fs, conv),
+        # exactly zero without a bias instability (its Gauss-Markov design is not needed)
+        "bias_instability": (closed_form.bias_instability_angle_std_deg(spec, t, fs, conv)
+                             if spec.bias_instability_dps else np.zeros(t.shape)),
     }
     out["random"] = np.sqrt(sum(np.square(out[s]) for s in RANDOM_SOURCES))
     out["random_total"] = out["random"] * (1.0 + scale_factor_error(spec, conv))
@@ -476,9 +481,28 @@ def _envelope(spec, rate_dps, accel_ms2, rule, n_sigma, options):
     return env
 
 
+def _refine_crossing(env, thr: float, lo: float, hi: float) -> float:
+    """The t in [lo, hi] at which the increasing env reaches thr, to machine precision.
+
+    env(lo) < thr <= env(hi). Each pass evaluates env on _REFINE_POINTS equally spaced points
+    of the bracket at once and keeps the sub-interval where it first reaches thr, until the
+    bracket is a few ulps wide (about nine passes); then the linear interpolation inside it.
+    """
+    while True:
+        x = np.linspace(lo, hi, _REFINE_POINTS)
+        v = env(x)
+        i = int(np.argmax(v >= thr))
+        if i == 0 or v[i] == thr:
+            return float(x[i])
+        new_lo, new_hi = float(x[i - 1]), float(x[i])
+        if hi - lo <= 4.0 * np.finfo(float).eps * hi or (new_lo, new_hi) == (lo, hi):
+            v0, v1 = v[i - 1], v[i]
+            return float(new_lo + (thr - v0) * (new_hi - new_lo) / (v1 - v0))
+        lo, hi = new_lo, new_hi
+
+
 def _first_crossing_of(env, thresholds: np.ndarray, t_max_s: float) -> np.ndarray:
     """First t at which env(t) = threshold, for each threshold (inf: not up to t_max_s)."""
-    from scipy.optimize import brentq
     n = int(math.ceil(_GRID_PER_DECADE * (math.log10(t_max_s) + 9))) + 1
     grid = np.concatenate([[0.0], np.geomspace(1e-9, t_max_s, n)])
     values = env(grid)
@@ -492,9 +516,7 @@ def _first_crossing_of(env, thresholds: np.ndarray, t_max_s: float) -> np.ndarra
         if values[i] == thr:
             out.append(float(grid[i]))
             continue
-        lo, hi = grid[i - 1], grid[i]
-        out.append(float(brentq(lambda x: env(np.array([x]))[0] - thr, lo, hi,
-                                xtol=1e-300, rtol=4 * np.finfo(float).eps, maxiter=500)))
+        out.append(_refine_crossing(env, thr, float(grid[i - 1]), float(grid[i])))
     return np.array(out, dtype=float)
 
 
@@ -542,28 +564,53 @@ def noise_rate_independent(gyro, fs_hz: float, other_fs_hz: float,
     """
     spec = resolve_gyro(gyro)
     t = _times(t_s)
+    # the terms the gyro has (an absent one adds exactly zero variance)
+    present = ErrorSources.only(*(s for s in RANDOM_SOURCES if {
+        "noise": spec.noise_density_dps_per_rtHz,
+        "rate_random_walk": spec.rate_random_walk_dps_per_rts,
+        "bias_instability": spec.bias_instability_dps}[s]))
     a = closed_form.noise_angle_std_deg(spec, t, check_positive("fs_hz", fs_hz), conventions,
-                                        sources=_RANDOM_ALL)
+                                        sources=present)
     b = closed_form.noise_angle_std_deg(spec, t, check_positive("other_fs_hz", other_fs_hz),
-                                        conventions, sources=_RANDOM_ALL)
+                                        conventions, sources=present)
     close = np.allclose(a, b, rtol=RATE_RTOL, atol=0.0)
     return bool(close and not conventions.bandlimit)
 
 
 # --------------------------------------------------------------------------- simulation
 
+def _white_noise_only(spec, sources) -> bool:
+    """True if the runs draw the white noise and nothing else (one normal per sample and axis)."""
+    return not ((sources.rate_random_walk and spec.rate_random_walk_dps_per_rts)
+                or (sources.bias_instability and spec.bias_instability_dps))
+
+
 def _random_batch(spec, sources, rate_dps, accel_ms2, duration_s, options, n_runs, rng):
-    """Std (ddof=1) of the roll error over n_runs, on the update grid (t, std)."""
+    """Std (ddof=1) of the roll error over n_runs, on the update grid (t, std).
+
+    The runs go through simulate() in batches of at most _MAX_BATCH_SAMPLES samples, whose
+    sums make the std. With the white noise alone, every run's draws follow the previous run's
+    in the one generator whatever the batches, so a batch is simulated in pieces of at most
+    _PIECE_SAMPLES samples (arrays that the allocator reuses instead of mapping fresh pages):
+    the same roll errors, bit for bit, in about half the time. With the rate random walk or
+    the bias instability, simulate() draws term after term over the whole batch, so the
+    batches are kept whole (the realisations depend on them).
+    """
     profile = constant_profile(rate_dps, duration_s, options.fs_hz)
     chunk = max(1, _MAX_BATCH_SAMPLES // profile.shape[0])
+    piece = (max(1, _PIECE_SAMPLES // profile.shape[0]) if _white_noise_only(spec, sources)
+             else chunk)
     s1 = s2 = 0.0
     done = 0
     t_grid = None
     while done < n_runs:
         m = min(chunk, n_runs - done)
-        run = simulate(spec, np.broadcast_to(profile, (m,) + profile.shape), accel_ms2,
-                       sources, options, rng=rng)
-        err = np.unwrap(run.roll_error_deg, period=360.0, axis=-1)
+        parts = []
+        for j in range(0, m, piece):
+            run = simulate(spec, np.broadcast_to(profile, (min(piece, m - j),) + profile.shape),
+                           accel_ms2, sources, options, rng=rng)
+            parts.append(np.unwrap(run.roll_error_deg, period=360.0, axis=-1))
+        err = parts[0] if len(parts) == 1 else np.concatenate(parts)
         s1 = s1 + err.sum(axis=0)
         s2 = s2 + (err * err).sum(axis=0)
         t_grid = run.t_s

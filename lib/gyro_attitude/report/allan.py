@@ -8,7 +8,7 @@ API
 TERM_LABELS, TERM_SYMBOLS, TERM_ROW_PREFIX
     How the three noise terms are named in text, on plots and in result names.
 log_axes
-    Log scales without minor tick labels (fast to draw).
+    Log scales that are fast to draw (plain-text major labels, sparse minor ticks).
 ident
     A gyro's name as it appears in result names ("consumer MEMS" -> "consumer_mems").
 fmt
@@ -34,7 +34,7 @@ from typing import Iterable, Mapping, Sequence
 import matplotlib.pyplot as plt
 import numpy as np
 from matplotlib.lines import Line2D
-from matplotlib.ticker import NullFormatter
+from matplotlib.ticker import LogFormatter, LogLocator, NullFormatter
 
 from ..allan import (ARW_TAU_RANGE_S, BIAS_INSTABILITY_FACTOR, READ_TAU_S, TERM_UNITS,
                      VISIBLE_SHARE, GyroCheck)
@@ -59,11 +59,48 @@ _TERM_TEX = {"angle_random_walk": r"$N/\sqrt{\tau}$", "bias_instability": r"$0.6
              "rate_random_walk": r"$K\sqrt{\tau/3}$"}
 
 
+_SUPERSCRIPT = str.maketrans("-0123456789", "\u207b\u2070\u00b9\u00b2\u00b3\u2074\u2075"
+                                           "\u2076\u2077\u2078\u2079")
+# minor ticks (2..9 x each power of ten) only on log axes spanning at most this many decades
+_MINOR_MAX_DECADES = 4.0
+
+
+class _PowerFormatter(LogFormatter):
+    """Major log tick labels as plain text with Unicode superscripts ("10\u207b\u00b2").
+
+    Looks like matplotlib's LogFormatterSciNotation but needs no mathtext parse per label and
+    per resolution (which was a large part of a figure's drawing time).
+    """
+
+    def __call__(self, x, pos=None):
+        if x <= 0 or not np.isfinite(x):
+            return ""
+        e = math.log10(x)
+        k = round(e)
+        if abs(e - k) > 1e-9:          # not a power of ten (labelOnlyBase is on)
+            return ""
+        return "10" + str(k).translate(_SUPERSCRIPT)
+
+
+class _SparseMinorLocator(LogLocator):
+    """Minor log ticks 2..9 per decade, none when the axis spans more than a few decades
+    (dozens of unlabelled ticks, each a line to lay out and draw twice, add nothing there)."""
+
+    def __call__(self):
+        lo, hi = self.axis.get_view_interval()
+        if lo <= 0 or hi <= 0 or abs(math.log10(hi / lo)) > _MINOR_MAX_DECADES:
+            return []
+        return super().__call__()
+
+
 def log_axes(ax, x: bool = True, y: bool = True) -> None:
-    """Log scales without minor tick labels (their layout is most of a figure's drawing time)."""
+    """Log scales, fast to draw: major labels without mathtext, no minor tick labels, and minor
+    ticks only on axes spanning at most four decades."""
     for on, axis, setter in ((x, ax.xaxis, ax.set_xscale), (y, ax.yaxis, ax.set_yscale)):
         if on:
             setter("log")
+            axis.set_major_formatter(_PowerFormatter(labelOnlyBase=True))
+            axis.set_minor_locator(_SparseMinorLocator(subs=np.arange(2.0, 10.0)))
             axis.set_minor_formatter(NullFormatter())
 
 
