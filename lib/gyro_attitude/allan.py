@@ -88,7 +88,7 @@ from typing import Mapping
 import numpy as np
 
 from ._validate import check_count, check_open_unit, check_positive, grid_index
-from .experiment import SimOptions, n_samples
+from .experiment import SimOptions, n_samples, check_options
 from .sensors import (FLICKER_ADEV_FACTOR, Conventions, ErrorSources, GyroSpec, bias_rps,
                       flicker_gm_terms, gauss_markov_avar, measure, noise_sigma_rps,
                       resolve_gyro, scale_factor_error)
@@ -155,13 +155,6 @@ def _check_sources(sources) -> ErrorSources:
     return sources
 
 
-def _check_options(options) -> SimOptions:
-    if not isinstance(options, SimOptions):
-        raise ValueError(f"options: must be an experiment.SimOptions, got "
-                         f"{type(options).__name__}")
-    return options
-
-
 def _check_axis(axis, allow_none: bool = False):
     if (axis is None and allow_none) or (not isinstance(axis, bool) and axis in (0, 1, 2)):
         return axis
@@ -196,7 +189,7 @@ def stationary_output(gyro: "str | GyroSpec | Mapping", duration_s: float,
         Output rate, deg/s.
     """
     spec = resolve_gyro(gyro)
-    options = _check_options(options)
+    options = check_options(options)
     sources = _check_sources(sources)
     axis = _check_axis(axis, allow_none=True)
     n = n_samples(duration_s, options.fs_hz)
@@ -886,7 +879,7 @@ def bias_invisibility(gyro: "str | GyroSpec | Mapping", duration_s: float,
     BiasInvisibility
     """
     spec = resolve_gyro(gyro)
-    options = _check_options(options)
+    options = check_options(options)
     sources = _random_only(_check_sources(sources))
     fs = options.fs_hz
     if with_bias_dps is None:
@@ -1062,7 +1055,7 @@ def check_gyro(gyro: "str | GyroSpec | Mapping", duration_s: float | None = None
     GyroCheck
     """
     spec = resolve_gyro(gyro)
-    options = _check_options(options)
+    options = check_options(options)
     sources = _check_sources(sources)
     axis = _check_axis(axis)
     if duration_s is None:

@@ -121,7 +121,7 @@ import numpy as np
 
 from . import closed_form
 from ._validate import check_count, check_nonnegative, check_positive, grid_index, is_real
-from .experiment import SimOptions, constant_profile, simulate
+from .experiment import SimOptions, constant_profile, simulate, check_options
 from .sensors import (GYRO_NAMES, Conventions, ErrorSources, GyroSpec,
                       accel_sensitivity_rps_per_ms2, bias_rps, resolve_gyro,
                       scale_factor_error)
@@ -332,13 +332,6 @@ def _times(t_s, name: str = "t_s") -> np.ndarray:
     return t
 
 
-def _check_options(options) -> SimOptions:
-    if not isinstance(options, SimOptions):
-        raise ValueError(f"options: must be an experiment.SimOptions, got "
-                         f"{type(options).__name__}")
-    return options
-
-
 def closed_form_errors(gyro, rate_dps: float, accel_ms2: float, t_s,
                        options: SimOptions = DEFAULT_OPTIONS) -> dict[str, np.ndarray]:
     """Closed-form roll error of each source alone, of the deterministic and the random parts.
@@ -365,7 +358,7 @@ def closed_form_errors(gyro, rate_dps: float, accel_ms2: float, t_s,
         "random_total": the same with the (1 + k) of the scale factor, as in the full model.
     """
     spec = resolve_gyro(gyro)
-    options = _check_options(options)
+    options = check_options(options)
     conv, fs = options.conventions, options.fs_hz
     t = _times(t_s)
     out = {
@@ -452,7 +445,7 @@ def drift_dps(gyro, rate_dps: float, accel_ms2: float,
     """
     _check_combine(rule)
     spec = resolve_gyro(gyro)
-    conv = _check_options(options).conventions
+    conv = check_options(options).conventions
     if rule == "worst_case":
         return float(abs(bias_rps(spec, conv) * RAD)
                      + abs(accel_sensitivity_rps_per_ms2(spec, conv) * RAD * accel_ms2)
@@ -468,7 +461,7 @@ def arw_deg_per_rts(gyro, options: SimOptions = DEFAULT_OPTIONS,
     = N (1 + k) under "sqrt_fs" (N the density in (deg/s)/sqrt(Hz)); in general
     sigma_sample / sqrt(fs), from closed_form.noise_angle_std_deg at t = 1 s.
     """
-    options = _check_options(options)
+    options = check_options(options)
     return float(closed_form.noise_angle_std_deg(resolve_gyro(gyro), 1.0, options.fs_hz,
                                                  options.conventions,
                                                  scale_factor=scale_factor))
@@ -836,7 +829,7 @@ def error_budget(gyro, rate_dps: float = 10.0, accel_ms2: float = 10.0,
         else spec.name
     _check_combine(rule)
     n_sigma = check_nonnegative("n_sigma", n_sigma)
-    options = _check_options(options)
+    options = check_options(options)
     rate_dps = _check_real("rate_dps", rate_dps)
     accel_ms2 = _check_real("accel_ms2", accel_ms2)
     hs = _times(horizons_s, "horizons_s")
@@ -1096,7 +1089,7 @@ def summary_table(gyros: Sequence = GYRO_NAMES, rates_dps: Sequence[float] = (0.
     -------
     list of SummaryRow, one per (gyro, rate, bias case), in that order.
     """
-    options = _check_options(options)
+    options = check_options(options)
     if bias_cases is None:
         bias_cases = {"datasheet": 1.0, "corrected": CORRECTED_BIAS_FRACTION, "ideal": 0.0}
     sign = -1.0 if options.conventions.bias_fraction < 0 else 1.0

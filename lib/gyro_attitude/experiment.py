@@ -13,8 +13,9 @@ n_samples, sample_times
     Sample count and sample mid-times of a run.
 constant_profile, step_profile, piecewise_linear_profile, successive_axes_profile
     True rate profiles, deg/s, shape (n_samples, 3) (the Signal Builder's role).
-SimOptions
-    Every simulation setting (sample rate, integrator, seed, conventions), validated once.
+SimOptions, check_options
+    Every simulation setting (sample rate, integrator, seed, conventions), validated once; the
+    check that an argument is one.
 ErrorRun
     Result of one experiment: times, clean and disturbed Euler angles, error.
 simulate
@@ -50,7 +51,7 @@ __all__ = [
     "DEFAULT_FS_HZ", "DEFAULT_MINOR_STEPS", "n_samples", "sample_times", "constant_profile",
     "step_profile", "piecewise_linear_profile", "successive_axes_profile", "ErrorRun",
     "simulate", "source_breakdown", "rate_sweep", "accel_sweep", "BREAKDOWN_SOURCES",
-    "model_output", "SimOptions",
+    "model_output", "SimOptions", "check_options",
 ]
 
 
@@ -288,6 +289,13 @@ class SimOptions:
                              f"of attitude updates of minor_steps = {self.minor_steps}")
 
 
+def check_options(options) -> SimOptions:
+    """options if it is a SimOptions, else ValueError naming the parameter."""
+    if not isinstance(options, SimOptions):
+        raise ValueError(f"options: must be a SimOptions, got {type(options).__name__}")
+    return options
+
+
 @dataclass(frozen=True)
 class ErrorRun:
     """One experiment (or a batch of them).
@@ -358,8 +366,7 @@ def simulate(gyro: "str | GyroSpec | Mapping", rate_dps: np.ndarray,
     ErrorRun
     """
     spec = resolve_gyro(gyro)
-    if not isinstance(options, SimOptions):
-        raise ValueError(f"options: must be a SimOptions, got {type(options).__name__}")
+    check_options(options)
     rate = np.asarray(rate_dps, dtype=float)
     if rate.ndim < 2 or rate.shape[-1] != 3:
         raise ValueError(f"rate_dps: must have shape (..., n_samples, 3), got {rate.shape}")

@@ -103,7 +103,7 @@ import numpy as np
 
 from . import attitude, paper
 from ._validate import check_count, check_positive
-from .experiment import SimOptions, constant_profile, n_samples, simulate
+from .experiment import SimOptions, constant_profile, n_samples, simulate, check_options
 from .sensors import (NOISE_CONVENTIONS, ErrorSources, GyroSpec, get_gyro,
                       scale_factor_error)
 from .units import DEG, RAD
@@ -257,8 +257,7 @@ def resolve_variants(variants: Mapping[str, Sequence] | None = None,
         Unknown choice, invalid variant, variants for the seed, or a sample rate whose run
         length is not a whole number of updates (naming the parameter).
     """
-    if not isinstance(options, SimOptions):
-        raise ValueError(f"options: must be a SimOptions, got {type(options).__name__}")
+    check_options(options)
     variants = dict(variants or {})
     for c in variants:
         _check_choice(c)

@@ -69,7 +69,7 @@ from scipy import special
 
 from . import attitude, closed_form, experiment
 from ._validate import check_count, check_open_unit, check_positive, grid_index
-from .experiment import ErrorRun, SimOptions
+from .experiment import ErrorRun, SimOptions, check_options
 from .sensors import ErrorSources, GyroSpec, measure, resolve_gyro
 from .units import DEG, RAD
 
@@ -86,12 +86,6 @@ DEFAULT_CHUNK = 20
 DEFAULT_TIMES_S = (1.0, 5.0, 10.0)
 DEFAULT_LEVEL = 0.95
 CHANNEL_NAMES = ("roll", "pitch", "yaw")
-
-
-def _check_options(options) -> SimOptions:
-    if not isinstance(options, SimOptions):
-        raise ValueError(f"options: must be a SimOptions, got {type(options).__name__}")
-    return options
 
 
 def chunk_seeds(seed: int, n_realisations: int,
@@ -159,7 +153,7 @@ def simulate_ensemble(gyro: "str | GyroSpec | Mapping", profile_dps: np.ndarray,
     the concatenated output of ``reduce``.
     """
     spec = resolve_gyro(gyro)
-    options = _check_options(options)
+    options = check_options(options)
     prof = np.asarray(profile_dps, dtype=float)
     if prof.ndim < 2 or prof.shape[-1] != 3:
         raise ValueError(f"profile_dps: must have shape (..., n_samples, 3), got {prof.shape}")
@@ -223,7 +217,7 @@ def noise_ensemble(gyro: "str | GyroSpec | Mapping", n_realisations: int = 1000,
     -------
     ErrorRun, batch shape (n_realisations,): error_deg of shape (n_realisations, n_updates + 1, 3).
     """
-    options = _check_options(options)
+    options = check_options(options)
     profile = experiment.constant_profile(rate_dps, duration_s, options.fs_hz)
     return simulate_ensemble(gyro, profile, n_realisations, 0.0, ErrorSources.only("noise"),
                              options, chunk_size)
@@ -508,7 +502,7 @@ def noise_studies(gyros: Sequence, options: SimOptions = SimOptions(),
     **kwargs
         The other parameters of noise_study.
     """
-    options = _check_options(options)
+    options = check_options(options)
     out = {}
     for i, g in enumerate(gyros):
         spec = resolve_gyro(g)

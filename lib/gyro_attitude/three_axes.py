@@ -69,7 +69,7 @@ import numpy as np
 
 from . import attitude, closed_form, experiment
 from ._validate import check_count, grid_index
-from .experiment import ErrorRun, SimOptions
+from .experiment import ErrorRun, SimOptions, check_options
 from .sensors import ErrorSources, GyroSpec, measure, resolve_gyro
 from .statistics import DEFAULT_CHUNK, simulate_ensemble
 from .units import DEG, RAD
@@ -122,12 +122,6 @@ def _check_sources(sources) -> tuple[str, ...]:
     if not keys:
         raise ValueError("sources: must name at least one source set")
     return keys
-
-
-def _check_options(options) -> SimOptions:
-    if not isinstance(options, SimOptions):
-        raise ValueError(f"options: must be a SimOptions, got {type(options).__name__}")
-    return options
 
 
 def is_random(sources: ErrorSources, gyro: "str | GyroSpec | Mapping") -> bool:
@@ -228,7 +222,7 @@ def quaternion_run(gyro: "str | GyroSpec | Mapping", profile_dps: np.ndarray,
     QuatRun
     """
     spec = resolve_gyro(gyro)
-    options = _check_options(options)
+    options = check_options(options)
     prof = np.asarray(profile_dps, dtype=float)
     if prof.ndim < 2 or prof.shape[-1] != 3 or not np.all(np.isfinite(prof)):
         raise ValueError(f"profile_dps: must be finite with shape (..., n_samples, 3), got "
@@ -292,7 +286,7 @@ def excited_final_errors(gyro: "str | GyroSpec | Mapping", rates_dps: Sequence[f
         Final rotation-angle error (T1) of the deterministic run; None for a random set.
     """
     spec = resolve_gyro(gyro)
-    options = _check_options(options)
+    options = check_options(options)
     final, _, rot = _axis_runs(spec, _check_rates(rates_dps), _check_axis(axis), duration_s,
                                accel_ms2, sources, options,
                                check_count("n_realisations", n_realisations), chunk_size)
@@ -419,7 +413,7 @@ def compare_axes(gyro: "str | GyroSpec | Mapping",
     AxisComparison
     """
     spec = resolve_gyro(gyro)
-    options = _check_options(options)
+    options = check_options(options)
     rates = _check_rates(rates_dps)
     keys = _check_sources(sources)
     n_realisations = check_count("n_realisations", n_realisations)
@@ -568,7 +562,7 @@ def gimbal_study(gyro: "str | GyroSpec | Mapping", rates_dps: Sequence[float] = 
     """Constant pitch rates that reach or cross 90 deg pitch, with quaternions (one run each,
     seeded with options.seed)."""
     spec = resolve_gyro(gyro)
-    options = _check_options(options)
+    options = check_options(options)
     rates = _check_rates(rates_dps)
     pitch = quaternion_run(spec, axis_profile(rates, 1, duration_s, options.fs_hz), accel_ms2,
                            sources, options)
