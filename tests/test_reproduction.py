@@ -215,3 +215,21 @@ def test_bad_result_type():
         show.result_rows(object())
     with pytest.raises(ValueError, match="not a figure result"):
         show.plot(object())
+
+
+def test_a_noise_dominated_agreement_is_called_so():
+    # Fig. 12 (FOG) at face value under the known explanation (0.5 t, roll gyro only): at
+    # +50 deg/s the noise-free value is -((50 + B)(1 + 2e-4) - 50) x 5 s with B = 1.7e-6 x 300
+    # deg/s, i.e. -0.05255 deg, and the noise sigma 0.0084 sqrt(5 s) (1 + 2e-4) = 0.01879 deg:
+    # |value| < 3 sigma, so the text must not count the agreement
+    res = reproduction.run_figure(paper.figure_run("fig12", SimOptions(seed=12)))
+    expected = -((50 + 1.7e-6 * 300) * (1 + 2e-4) - 50) * 5
+    j = int(np.argmin(np.abs(res.x - 50.0)))
+    assert_allclose(res.explained_final_deg[j], expected, rtol=1e-9)
+    assert_allclose(res.explained_sigma_final_deg, 0.0084 * np.sqrt(5) * (1 + 2e-4), rtol=1e-9)
+    text = show.what_we_see(res).data
+    line = next(s for s in text.splitlines() if s.startswith("- `fig12.fog.total.p50`"))
+    assert "noise sigma is 0.0188 deg (36% of the noise-free value): noise-dominated" in line
+    # a deterministic figure has no such remark
+    assert "noise-dominated" not in show.what_we_see(
+        reproduction.run_figure(paper.figure_run("fig16"))).data

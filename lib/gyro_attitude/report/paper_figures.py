@@ -28,7 +28,7 @@ import numpy as np
 import matplotlib.pyplot as plt
 from IPython.display import Image, Markdown
 
-from .. import paper
+from .. import comparison, paper
 from ..experiment import SimOptions
 from ..paper import FigureRun
 from ..reproduction import BreakdownResult, ModelOutputResult, SurfaceResult
@@ -320,7 +320,8 @@ def run_text(run: FigureRun) -> Markdown:
     return Markdown("\n\n".join(lines))
 
 
-def _compare_line(p, reproduced: float, explained: float, sigma: float, expl) -> str:
+def _compare_line(p, reproduced: float, explained: float, sigma: float, expl,
+                  explained_sigma: float = 0.0) -> str:
     lo, hi = p.interval
     inside = lo <= explained <= hi
     s = (f"- `{p.id}`: reproduced **{reproduced:.4g} deg** at face value, paper {p.printed} deg "
@@ -329,6 +330,10 @@ def _compare_line(p, reproduced: float, explained: float, sigma: float, expl) ->
          f"[{lo:g}, {hi:g}] the printed digits allow")
     if sigma > 0:
         s += f"; noise sigma at face value {sigma:.3g} deg"
+    if explained_sigma > 0 and abs(explained) < comparison.NOISE_BAND_SIGMA * explained_sigma:
+        s += (f"; under the explanation the noise sigma is {explained_sigma:.3g} deg "
+              f"({explained_sigma / abs(explained):.0%} of the noise-free value): "
+              "noise-dominated, so the agreement carries no weight as a test")
     return s + "."
 
 
@@ -362,9 +367,10 @@ def what_we_see(result) -> Markdown:
                             if key in result.noise_sigma_deg else "") + ").")
         for p in nums:
             sig = result.noise_sigma_deg.get(p.source, np.zeros(1))[-1]
+            e_sig = result.explained_sigma_deg.get(p.source, np.zeros(1))[-1]
             lines.append(_compare_line(p, result.final_deg(p.source),
                                        float(result.explained_deg[p.source][-1]), float(sig),
-                                       expl))
+                                       expl, float(e_sig)))
     else:
         final = result.final_deg
         i = int(np.argmax(np.abs(final)))
@@ -378,7 +384,8 @@ def what_we_see(result) -> Markdown:
         for p in nums:
             j = grid_index(result.x, p.x, "x", "swept value")
             lines.append(_compare_line(p, float(final[j]), float(result.explained_final_deg[j]),
-                                       result.noise_sigma_final_deg, result.explanation))
+                                       result.noise_sigma_final_deg, result.explanation,
+                                       result.explained_sigma_final_deg))
     if nums:
         lines.append("Why face value and paper differ, and how strong the explanation's evidence "
                      "is, is worked out in [discrepancies.ipynb](discrepancies.ipynb) and "
