@@ -8,8 +8,6 @@ API
 ---
 time_tag
     "10s": the tag of a comparison time in the quantity names.
-fixed_layout
-    A subplot grid placed with margins in inches (tight_layout's result without its extra draw).
 conditions_text
     One sentence stating the simulation settings a run used (SimOptions, conventions).
 noise_rows
@@ -31,9 +29,9 @@ from ..experiment import SimOptions
 from .. import paper
 from ..sensors import resolve_gyro
 from ..statistics import CHANNEL_NAMES, NoiseStudy
-from .style import gyro_colour
+from .style import fixed_layout, gyro_colour
 
-__all__ = ["time_tag", "fixed_layout", "conditions_text", "noise_rows", "noise_markdown",
+__all__ = ["time_tag", "conditions_text", "noise_rows", "noise_markdown",
            "plot_envelopes"]
 
 PREFIX = "noise_statistics"
@@ -67,32 +65,6 @@ def conditions_text(options: SimOptions, seeds: Sequence[int] | None = None) -> 
     return (f"gyro sample rate {options.fs_hz:g} Hz, {options.minor_steps} minor steps per "
             f"attitude update ({options.fs_hz / options.minor_steps:g} Hz updates), {update}, "
             f"coning term {'on' if options.coning else 'off'}, {seed_txt}; {conv_txt}")
-
-
-def fixed_layout(fig, left_in: float = 0.75, right_in: float = 0.15, bottom_in: float = 0.5,
-                 top_in: float = 0.3, wspace_in: float = 0.7, hspace_in: float = 0.6) -> None:
-    """Place a figure's subplot grid with margins and gaps given in inches.
-
-    The same result as fig.tight_layout() for figures whose labels have a known size, without
-    its extra drawing pass (a third of the time of a figure saved as PNG and SVG). Margins in
-    inches keep the layout right for any number of panels.
-
-    Parameters
-    ----------
-    fig : matplotlib.figure.Figure
-        With a grid of subplots (plt.subplots).
-    left_in, right_in, bottom_in, top_in : float
-        Margins, inches (top_in includes any suptitle and figure legend).
-    wspace_in, hspace_in : float
-        Gaps between columns and between rows, inches.
-    """
-    gs = fig.axes[0].get_gridspec()
-    nrow, ncol = gs.get_geometry()
-    w, h = fig.get_size_inches()
-    axw = (w - left_in - right_in - (ncol - 1) * wspace_in) / ncol
-    axh = (h - top_in - bottom_in - (nrow - 1) * hspace_in) / nrow
-    fig.subplots_adjust(left=left_in / w, right=1 - right_in / w, bottom=bottom_in / h,
-                        top=1 - top_in / h, wspace=wspace_in / axw, hspace=hspace_in / axh)
 
 
 def noise_rows(studies: Mapping[str, NoiseStudy], prefix: str = PREFIX) -> list[dict]:

@@ -19,6 +19,8 @@ mark_published
     The marker of a published value.
 gyro_colour
     The colour of a gyro (a fixed one for Table 1's, the palette in turn for others).
+fixed_layout
+    Margins and gaps in inches, instead of tight_layout's extra drawing pass.
 """
 
 from __future__ import annotations
@@ -31,7 +33,8 @@ import matplotlib.pyplot as plt
 import numpy as np
 
 __all__ = ["OKABE_ITO", "GYRO_COLOURS", "SOURCE_COLOURS", "SOURCE_LABELS", "PUBLISHED_STYLE",
-           "EXPLAINED_STYLE", "use_style", "savefig", "mark_published", "gyro_colour"]
+           "EXPLAINED_STYLE", "use_style", "savefig", "mark_published", "gyro_colour",
+           "fixed_layout"]
 
 OKABE_ITO = {
     "black": "#000000", "orange": "#E69F00", "sky": "#56B4E9", "green": "#009E73",
@@ -104,3 +107,29 @@ def savefig(fig, stem: "str | Path") -> list[Path]:
 def mark_published(ax, x, y, label: str | None = "published") -> None:
     """A published value as an orange star (label once per axes)."""
     ax.plot(np.atleast_1d(x), np.atleast_1d(y), label=label, **PUBLISHED_STYLE)
+
+
+def fixed_layout(fig, left_in: float = 0.75, right_in: float = 0.15, bottom_in: float = 0.5,
+                 top_in: float = 0.3, wspace_in: float = 0.7, hspace_in: float = 0.6) -> None:
+    """Place a figure's subplot grid with margins and gaps given in inches.
+
+    The same result as fig.tight_layout() for figures whose labels have a known size, without
+    its extra drawing pass (a third of the time of a figure saved as PNG and SVG). Margins in
+    inches keep the layout right for any number of panels.
+
+    Parameters
+    ----------
+    fig : matplotlib.figure.Figure
+        With a grid of subplots (plt.subplots).
+    left_in, right_in, bottom_in, top_in : float
+        Margins, inches (top_in includes any suptitle and figure legend).
+    wspace_in, hspace_in : float
+        Gaps between columns and between rows, inches.
+    """
+    gs = fig.axes[0].get_gridspec()
+    nrow, ncol = gs.get_geometry()
+    w, h = fig.get_size_inches()
+    axw = (w - left_in - right_in - (ncol - 1) * wspace_in) / ncol
+    axh = (h - top_in - bottom_in - (nrow - 1) * hspace_in) / nrow
+    fig.subplots_adjust(left=left_in / w, right=1 - right_in / w, bottom=bottom_in / h,
+                        top=1 - top_in / h, wspace=wspace_in / axw, hspace=hspace_in / axh)

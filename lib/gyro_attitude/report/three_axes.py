@@ -35,8 +35,8 @@ from scipy import special
 
 from ..three_axes import (AXIS_NAMES, HOLDS_RATIO, PARTLY_RATIO, ROTATION_RTOL, AxisComparison,
                           AxisHistories, GimbalStudy, max_ratio)
-from .statistics import conditions_text, fixed_layout
-from .style import OKABE_ITO
+from .statistics import conditions_text
+from .style import OKABE_ITO, fixed_layout
 
 __all__ = ["SOURCE_LABELS", "AXIS_COLOURS", "HISTORY_TIMES_S", "rate_tag", "GimbalSummary",
            "gimbal_summary", "axes_rows", "history_rows", "gimbal_rows", "verdict",
