@@ -233,3 +233,12 @@ def test_a_noise_dominated_agreement_is_called_so():
     # a deterministic figure has no such remark
     assert "noise-dominated" not in show.what_we_see(
         reproduction.run_figure(paper.figure_run("fig16"))).data
+
+
+def test_model_output_gyros_have_independent_noise():
+    # the same seed for every gyro would give the same standard normal draws, scaled: the
+    # deviations of two gyros would then be perfectly correlated
+    res = reproduction.run_figure(paper.figure_run("fig03", SimOptions(seed=3), duration_s=1.0))
+    dev = {g: res.output_dps[g] - res.input_dps for g in res.run.gyros}
+    r = np.corrcoef(dev["MEMS"], dev["FOG"])[0, 1]
+    assert abs(r) < 5 / np.sqrt(1000)          # 1000 samples: |r| ~ 1/sqrt(n) if independent

@@ -42,7 +42,8 @@ class ModelOutputResult:
     input_dps : ndarray, shape (n_samples,)
         True roll rate.
     output_dps : dict gyro -> ndarray, shape (n_samples,)
-        Measured roll rate.
+        Measured roll rate; the i-th gyro's noise is drawn with seed run.options.seed + i, so
+        the gyros' noises are independent.
     deviation_mean_dps, deviation_std_dps, output_mean_dps : dict gyro -> float
         Mean and standard deviation (ddof=1) of output - input, and the mean output.
     """
@@ -133,9 +134,11 @@ class SurfaceResult:
 def _model_output(run: FigureRun) -> ModelOutputResult:
     out, dev_mean, dev_std, out_mean = {}, {}, {}, {}
     t = inp = None
-    for g in run.gyros:
+    for i, g in enumerate(run.gyros):
+        # each gyro its own noise realisation: seed, seed + 1, ... in the order of the gyros
+        opts = run.options.replace(seed=run.options.seed + i)
         t, inp3, o = experiment.model_output(g, run.rate_dps, run.accel_ms2, run.duration_s,
-                                             ErrorSources(), run.options)
+                                             ErrorSources(), opts)
         inp = inp3[:, 0]
         out[g] = o[:, 0]
         d = o[:, 0] - inp
