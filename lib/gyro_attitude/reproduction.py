@@ -23,6 +23,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from . import closed_form, comparison, experiment
+from ._validate import grid_index
 from .experiment import BREAKDOWN_SOURCES, ErrorRun
 from .paper import FigureRun
 from .sensors import ErrorSources
@@ -127,7 +128,6 @@ class SurfaceResult:
 
     def final_at(self, x: float) -> float:
         """The simulated final roll error at one swept value (ValueError if not swept)."""
-        from ._validate import grid_index
         return float(self.final_deg[grid_index(self.x, x, "x", "swept value")])
 
 

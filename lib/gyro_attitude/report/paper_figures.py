@@ -29,6 +29,7 @@ import matplotlib.pyplot as plt
 from IPython.display import Image, Markdown
 
 from .. import comparison, paper
+from .._validate import grid_index
 from ..experiment import SimOptions
 from ..paper import FigureRun
 from ..reproduction import BreakdownResult, ModelOutputResult, SurfaceResult
@@ -380,7 +381,6 @@ def what_we_see(result) -> Markdown:
                      "noise-free closed form"
                      + (f" (noise sigma {result.noise_sigma_final_deg:.3g} deg)."
                         if result.noise_sigma_final_deg > 0 else "."))
-        from .._validate import grid_index
         for p in nums:
             j = grid_index(result.x, p.x, "x", "swept value")
             lines.append(_compare_line(p, float(final[j]), float(result.explained_final_deg[j]),

@@ -328,6 +328,17 @@ def three_axes_markdown(comparisons: Mapping[str, AxisComparison],
 
 # --------------------------------------------------------------------------- figures
 
+def _title_and_legend(fig, title: str | None, ncol: int, handles=None, labels=None) -> float:
+    """Suptitle (if any) and one figure legend above the panels; the inches they take."""
+    h = fig.get_size_inches()[1]
+    head = 0.35 if title else 0.05                 # inches above the legend
+    if title:
+        fig.suptitle(title, y=1 - 0.08 / h, va="top")
+    args = () if handles is None else (handles, labels)
+    fig.legend(*args, loc="upper center", ncol=ncol, bbox_to_anchor=(0.5, 1 - head / h))
+    return head
+
+
 def plot_axes_comparison(comparisons: Mapping[str, AxisComparison],
                          sources: Sequence[str] = ("bias", "accel", "noise", "scale_factor",
                                                    "all"),
@@ -417,11 +428,7 @@ def plot_axes_comparison(comparisons: Mapping[str, AxisComparison],
             proxies.append(p)
         else:
             proxies.append(h)
-    h = fig.get_size_inches()[1]
-    head = 0.35 if title else 0.05                 # inches above the legend
-    if title:
-        fig.suptitle(title, y=1 - 0.08 / h, va="top")
-    fig.legend(proxies, labs, loc="upper center", ncol=4, bbox_to_anchor=(0.5, 1 - head / h))
+    head = _title_and_legend(fig, title, 4, proxies, labs)
     fixed_layout(fig, left_in=0.85, right_in=0.15, bottom_in=0.6, top_in=head + 0.85,
                  wspace_in=0.9, hspace_in=0.8)
     return fig
@@ -459,11 +466,7 @@ def plot_axis_histories(histories: Mapping[str, AxisHistories], title: str | Non
                      f"{SOURCE_LABELS[h.source]}", loc="left")
         lo = np.abs(h.closed_form_deg[m]).min()
         ax.set_ylim(lo / 20, None)
-    h = fig.get_size_inches()[1]
-    head = 0.35 if title else 0.05
-    if title:
-        fig.suptitle(title, y=1 - 0.08 / h, va="top")
-    fig.legend(loc="upper center", ncol=5, bbox_to_anchor=(0.5, 1 - head / h))
+    head = _title_and_legend(fig, title, 5)
     fixed_layout(fig, left_in=0.8, right_in=0.15, bottom_in=0.5, top_in=head + 0.75,
                  wspace_in=0.85, hspace_in=0.5)
     return fig
@@ -517,11 +520,7 @@ def plot_gimbal_lock(studies: Mapping[str, GimbalStudy], title: str | None = Non
             ax.set_ylim(max(1e-9, np.abs(st.pitch.rotation_error_deg[k, m]).min() / 30), 400)
     for ax in axes[-1]:
         ax.set_xlabel("time [s]")
-    h = fig.get_size_inches()[1]
-    head = 0.35 if title else 0.05
-    if title:
-        fig.suptitle(title, y=1 - 0.08 / h, va="top")
-    fig.legend(loc="upper center", ncol=3, bbox_to_anchor=(0.5, 1 - head / h))
+    head = _title_and_legend(fig, title, 3)
     fixed_layout(fig, left_in=0.85, right_in=0.15, bottom_in=0.5, top_in=head + 0.8,
                  wspace_in=0.85, hspace_in=0.25)
     return fig
