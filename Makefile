@@ -56,8 +56,11 @@ bench: $(STAMP)  ## throughput and peak memory of the attitude integrator vs a s
 speed: $(STAMP)  ## time `make -j2 figures` from clean against the floor of as many empty notebooks
 	@$(PY) scripts/speed.py $(words $(ALL_EXECUTED))
 
-# the slower studies first, so that -j2 packs the queue well
-figures: $(ALL_EXECUTED)  ## run every notebook: figures/, results/
+# the slower studies first, so that -j2 packs the queue well. Then every output that equals its
+# committed version within the reproduction tolerance gets the committed bytes back (README.md,
+# "Reproduced within a tolerance"); the console names the outputs that really moved.
+figures: $(ALL_EXECUTED)  ## run every notebook: figures/, results/ (then settle them against git)
+	@$(PY) scripts/settle_outputs.py figures results README.md
 
 # One target per notebook: reruns when it, the library or the environment changed.
 results/notebooks/%.ipynb: notebooks/%.ipynb $(LIB) scripts/run_notebook.py $(STAMP) | strip

@@ -10,6 +10,8 @@ one line per notebook ("[done] ... in N s") and the errors, nothing else: the ke
 papermill over IPC sockets (so ipykernel has no unencrypted-TCP warning to print). Removed before
 writing: papermill's timings, paths and environment, nbclient's per-cell timestamps, and
 anything else that changes from run to run, so that re-running leaves `git status` empty.
+With GYRO_ATTITUDE_FP_ROUTE set, the kernel runs on a second numerical code path
+(scripts/fp_route/sitecustomize.py): another machine's rounding, for the reproduction check.
 """
 
 import argparse
@@ -54,6 +56,11 @@ def main(argv=None):
     params = {k: yaml.safe_load(v) for k, v in args.p}
     os.environ.setdefault("PYTHONHASHSEED", "0")
     os.environ["MPLBACKEND"] = "Agg"
+    if os.environ.get("GYRO_ATTITUDE_FP_ROUTE"):
+        # a second numerical code path (scripts/fp_route/sitecustomize.py), for the kernel too
+        route = str(Path(__file__).resolve().parent / "fp_route")
+        os.environ["PYTHONPATH"] = os.pathsep.join(
+            p for p in (route, os.environ.get("PYTHONPATH", "")) if p)
     t0 = time.perf_counter()
     config = Config()
     config.KernelManager.transport = "ipc"
