@@ -30,10 +30,13 @@ def test_verdict_rule_on_hand_computed_cases():
     assert v(1.2, 0.6, n_sigma=2) == "effect"            # at the threshold: not below it
     assert v(1.0, 0.6) == "no effect" and v(1.9, 0.6) == "effect"   # default 3 sigma: 1.8
     assert v(0.0, 0.6) == "unchanged" and v(0.0, 0.0) == "unchanged"
-    # an exact method (standard error 0): rounding below 1e-9 of the value is no effect
-    assert v(1e-12, 0.0, default_value=10.0) == "no effect"       # 1e-12 < 1e-8
-    assert v(2e-8, 0.0, default_value=10.0) == "effect"
-    assert v(1e-12, 0.0, default_value=10.0, negligible_rel=0.0) == "effect"
+    # rounding: at most 1e-9 of the value + 1e-12 deg is unchanged, whatever the standard error
+    assert v(1e-12, 0.0, default_value=10.0) == "unchanged"       # 1e-12 <= 1e-8 + 1e-12
+    assert v(-1e-8, 0.6, default_value=10.0) == "unchanged"
+    assert v(2e-8, 0.0, default_value=10.0) == "effect"           # 2e-8 > 1.0000001e-8
+    assert v(2e-12, 0.0, default_value=10.0, negligible_rel=0.0) == "effect"   # > 1e-12 deg
+    assert v(5e-13, 0.0, default_value=0.0) == "unchanged"        # a default of 0: 1e-12 deg
+    assert sensitivity.rounding_floor(-10.0) == pytest.approx(1e-8 + 1e-12, rel=1e-15)
     for bad, match in ((dict(shift=np.nan, std_error=0.1), "shift"),
                        (dict(shift=1.0, std_error=-0.1), "std_error"),
                        (dict(shift=1.0, std_error=0.1, n_sigma=0.0), "n_sigma"),
@@ -155,6 +158,19 @@ def test_sample_rate_does_not_move_the_mean_of_a_total(table):
             assert abs(r.value - table.deterministic_deg[i]) < 4 * sigma / np.sqrt(table.n_seeds)
 
 
+def test_no_verdict_flips_on_rounding_noise():
+    # each case moved by 1e-12 relative, and a zero shift by 1e-12 of the value (what another
+    # machine's rounding does), keeps its verdict; the rule has no threshold at an exact zero
+    v = sensitivity.verdict
+    cases = [((0.0, 0.0, 2.5), "unchanged"), ((0.0, 0.6, 2.5), "unchanged"),
+             ((1.0, 0.6, 2.5), "no effect"), ((1.9, 0.6, 2.5), "effect"),
+             ((2e-8, 0.0, 10.0), "effect"), ((-3e-9, 0.0, 10.0), "unchanged")]
+    for (shift, se, default), expected in cases:
+        for e in (-1e-12, 0.0, 1e-12):
+            moved = shift * (1 + e) if shift else e * default
+            assert v(moved, se * (1 + e), default * (1 - e)) == expected, (shift, se, e)
+
+
 def test_paired_rows_recompute_from_the_ensembles(table):
     i = "fig12.fog.total.m50"
     default = sensitivity.case_ensemble_deg(i, SimOptions(), table.n_seeds)
@@ -211,7 +227,13 @@ def test_simulated_variants_reproduce_single_runs_exactly(table):
     for i, c, v in cases:
         r = table.row(i, c, v)
         assert r.method == "simulated"
-        assert r.value == paper.case_simulated_deg(i, SimOptions().replace(**{c: v})), (i, c)
+        single = paper.case_simulated_deg(i, SimOptions().replace(**{c: v}))
+        if r.verdict == "unchanged":
+            # a rounding-level change is written as none: the default's value, shift 0
+            assert (r.value, r.shift) == (r.default_value, 0.0), (i, c)
+            assert abs(single - r.default_value) <= sensitivity.rounding_floor(r.default_value)
+        else:
+            assert r.value == single, (i, c)
 
 
 def test_span_convention_changes_a_bias_id_by_the_factor_two_closed_form(table):
@@ -286,11 +308,13 @@ def test_taylor_order_changes_a_constant_rate_result_by_the_truncation_error(tab
         assert_allclose(change, predicted, rtol=rel)
     assert abs(sensitivity.taylor_change_deg(i, 2, options=coarse)) > 1e3 * abs(
         sensitivity.taylor_change_deg(i, 4, options=coarse))     # order 4: far smaller
-    # at the defaults (0.2 deg per update) the table's change is that same truncation error
+    # at the defaults (0.2 deg per update) that same truncation error is 1e-12 of the value,
+    # below the rounding floor: the table cannot tell it from rounding, and says "unchanged"
     r = table.row(i, "taylor_order", 2)
     predicted = sensitivity.taylor_change_deg(i, 2)
     assert abs(predicted / r.default_value) < 1e-11
-    assert_allclose(r.shift, predicted, atol=1e-12)               # rounding of a 5 deg run
+    assert abs(predicted) < sensitivity.rounding_floor(r.default_value)
+    assert (r.shift, r.verdict) == (0.0, "unchanged")
     with pytest.raises(ValueError, match="scale-factor-only"):
         sensitivity.taylor_change_deg("fig05.mems.bias", 2)
 

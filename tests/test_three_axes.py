@@ -194,6 +194,19 @@ def test_max_ratio_is_the_largest_over_gyros():
         three_axes.max_ratio({"D": _fake("D", [[0.0, 0.0, 0.0], [1.0, 1.0, 1.0]])}, "all", 10.0)
 
 
+def test_a_zero_error_stays_zero_under_rounding_noise():
+    # a level that is 0 in exact arithmetic comes out 0 or ~1e-15 deg by machine: the ratio is
+    # nan either way (no row, no verdict from the last bit); real levels move by 1e-12 relative
+    # without changing their ratio beyond that
+    for noise in ([0.0, 0.0, 0.0], [6.4e-15, 0.0, 3e-15], [1e-12, 1e-12, 0.0]):
+        assert np.isnan(_fake("Z", [noise, [1.0, 1.0, 1.0]]).ratio("all")[0]), noise
+    # the smallest alone at the floor: infinite, as a true 0 beside real levels
+    assert np.isinf(_fake("Z", [[2e-15, 1e-3, 1e-3], [1.0, 1.0, 1.0]]).ratio("all")[0])
+    for e in (-1e-12, 0.0, 1e-12):
+        r = _fake("R", [[2e-3 * (1 + e), 1e-3, 1e-3 * (1 - e)], [1.0, 1.0, 1.0]]).ratio("all")[0]
+        assert_allclose(r, 2.0, rtol=1e-11)
+
+
 def test_rows_feed_the_comparison_table(tmp_path):
     opts = SimOptions(fs_hz=200.0)
     comps = {g: three_axes.compare_axes(g, (10.0, 50.0), ("bias", "accel", "no_noise", "all"),

@@ -56,11 +56,13 @@ The verdict rule
 "default"
     the reference row of each choice.
 "unchanged"
-    shift exactly 0.
+    |shift| <= NEGLIGIBLE_REL x |default| + NEGLIGIBLE_ABS_DEG: equal to floating-point rounding
+    (and truncation errors of that size). Such a shift, and a Monte Carlo standard error below
+    the same floor, is written as 0: its digits are rounding noise, which another machine draws
+    differently (no verdict sits at an exact zero).
 "no effect"
-    |shift| < n_sigma x mc_std_error (NO_EFFECT_SIGMAS = 3 by default: the shift is within the
-    Monte Carlo noise), or |shift| < NEGLIGIBLE_REL x |default| (floating-point rounding and
-    truncation errors of that size).
+    |shift| < n_sigma x mc_std_error (NO_EFFECT_SIGMAS = 3 by default): the shift is within the
+    Monte Carlo noise.
 "effect"
     otherwise.
 "noise spread"
@@ -75,7 +77,8 @@ CHOICES, INTEGRATOR_CHOICES, MODEL_CHOICES
 METHODS, VERDICTS
     The method names (CLOSED_FORM, SIMULATED, PAIRED, INDEPENDENT, SPREAD) and the verdict
     names (DEFAULT, UNCHANGED, NO_EFFECT, EFFECT, NOISE_SPREAD) above.
-DEFAULT_VARIANTS, N_SEEDS, N_PAIRED, NO_EFFECT_SIGMAS, ROBUST_REL, NEGLIGIBLE_REL
+DEFAULT_VARIANTS, N_SEEDS, N_PAIRED, NO_EFFECT_SIGMAS, ROBUST_REL, NEGLIGIBLE_REL,
+NEGLIGIBLE_ABS_DEG
     The variants tried by default and the rule's constants.
 NUMERIC_IDS, is_noisy, method_of, base_values, resolve_variants
     The ids, which carry noise, how an (id, choice) is computed, the base value of each choice,
@@ -112,7 +115,7 @@ __all__ = ["CHOICES", "INTEGRATOR_CHOICES", "MODEL_CHOICES", "METHODS", "VERDICT
            "CLOSED_FORM", "SIMULATED", "PAIRED", "INDEPENDENT", "SPREAD", "DEFAULT",
            "UNCHANGED", "NO_EFFECT", "EFFECT", "NOISE_SPREAD",
            "DEFAULT_VARIANTS", "N_SEEDS", "N_PAIRED", "NO_EFFECT_SIGMAS", "ROBUST_REL",
-           "NEGLIGIBLE_REL", "NUMERIC_IDS", "is_noisy", "method_of", "base_values",
+           "NEGLIGIBLE_REL", "NEGLIGIBLE_ABS_DEG", "rounding_floor", "NUMERIC_IDS", "is_noisy", "method_of", "base_values",
            "resolve_variants", "verdict", "paired_shift", "independent_shift",
            "spread_std_error", "ensemble_roll_deg", "case_ensemble_deg", "SensitivityRow",
            "SensitivityResult", "sensitivity_table", "ChangeMatrix", "max_abs_change",
@@ -145,7 +148,10 @@ N_SEEDS = 30            # realisations of each independent ensemble (and of the 
 N_PAIRED = 10           # realisations of each paired (common-random-numbers) ensemble
 NO_EFFECT_SIGMAS = 3.0  # a shift below this many Monte Carlo standard errors is "no effect"
 ROBUST_REL = 0.01       # a value is robust if no choice moves it by as much (relative)
-NEGLIGIBLE_REL = 1e-9   # below it a relative change is rounding or truncation: "no effect"
+NEGLIGIBLE_REL = 1e-9   # below it a relative change is rounding or truncation: "unchanged"
+# the absolute rounding floor, for a default value of 0 (e.g. a FOG's acceleration term): float64
+# roundoff of the roll angles of these runs (<= a few deg) is far below it
+NEGLIGIBLE_ABS_DEG = 1e-12
 
 NUMERIC_IDS: tuple[str, ...] = tuple(paper.published())
 
@@ -296,6 +302,10 @@ def verdict(shift: float, std_error: float, default_value: float = 0.0,
             n_sigma: float = NO_EFFECT_SIGMAS, negligible_rel: float = NEGLIGIBLE_REL) -> str:
     """"unchanged", "no effect" or "effect" for a shift with its Monte Carlo standard error.
 
+    "unchanged" when |shift| <= rounding_floor(default_value, negligible_rel) (equal to
+    rounding: never decided at an exact zero), "no effect" when |shift| < n_sigma std_error,
+    "effect" otherwise.
+
     Parameters
     ----------
     shift : float
@@ -312,8 +322,6 @@ def verdict(shift: float, std_error: float, default_value: float = 0.0,
     Returns
     -------
     str
-        "unchanged" if shift == 0; "no effect" if |shift| < n_sigma std_error or
-        |shift| < negligible_rel |default_value|; "effect" otherwise.
     """
     if not np.isfinite(shift):
         raise ValueError(f"shift: must be finite, got {shift!r}")
@@ -322,12 +330,20 @@ def verdict(shift: float, std_error: float, default_value: float = 0.0,
     check_positive("n_sigma", n_sigma)
     if not (np.isfinite(negligible_rel) and negligible_rel >= 0):
         raise ValueError(f"negligible_rel: must be finite and >= 0, got {negligible_rel!r}")
-    if shift == 0:
-        return UNCHANGED
     a = abs(shift)
-    if a < n_sigma * std_error or a < negligible_rel * abs(default_value):
+    if a <= rounding_floor(default_value, negligible_rel):
+        return UNCHANGED
+    if a < n_sigma * std_error:
         return NO_EFFECT
     return EFFECT
+
+
+def rounding_floor(default_value: float, negligible_rel: float = NEGLIGIBLE_REL) -> float:
+    """The size below which a change of a value is floating-point rounding.
+
+    negligible_rel |default_value| + NEGLIGIBLE_ABS_DEG, deg.
+    """
+    return negligible_rel * abs(default_value) + NEGLIGIBLE_ABS_DEG
 
 
 def paired_shift(variant: np.ndarray, default: np.ndarray) -> tuple[float, float]:
@@ -749,6 +765,11 @@ def _row(ev: _Evaluator, id_: str, choice: str, v: Any, opts: SimOptions, is_def
             shift, se = independent_shift(v_runs, d_runs)
             val = float(v_runs.mean())
     verd = DEFAULT if is_def else verdict(shift, se, ref, n_sigma, negligible_rel)
+    floor = rounding_floor(ref, negligible_rel)
+    if verd == UNCHANGED:       # rounding noise, written as what it is: no change
+        shift, val = 0.0, ref
+    if se <= floor:
+        se = 0.0
     return SensitivityRow(id_, choice, v, is_def, method, float(val), float(ref), float(shift),
                           float(se), float(sigma), n, verd)
 

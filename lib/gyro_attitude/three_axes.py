@@ -77,7 +77,8 @@ from .units import DEG, RAD
 __all__ = ["AXIS_NAMES", "SOURCES", "DEFAULT_RATES_DPS", "GIMBAL_RATES_DPS", "HOLDS_RATIO",
            "PARTLY_RATIO", "ROTATION_RTOL", "is_random", "axis_profile", "rotation_error_deg",
            "QuatRun", "quaternion_run", "excited_final_errors", "AxisComparison",
-           "compare_axes", "max_ratio", "AxisHistories", "axis_histories", "GimbalStudy",
+           "ZERO_LEVEL_DEG", "compare_axes", "max_ratio", "AxisHistories", "axis_histories",
+           "GimbalStudy",
            "gimbal_study"]
 
 AXIS_NAMES = ("roll", "pitch", "yaw")
@@ -99,6 +100,11 @@ HOLDS_RATIO = 1.5
 PARTLY_RATIO = 3.0
 # (T2) holds to rounding: observed rotation_ratio - 1 <= 1e-9 (laser bias at 50 deg/s)
 ROTATION_RTOL = 1e-6
+# An error level at or below it is the rounding of a run whose error is 0 in exact arithmetic
+# (a FOG's zero acceleration sensitivity ends at 0 or 6e-15 deg, by machine): no ratio is
+# formed from it, so that no row or verdict depends on the last bit. Real levels here are
+# >= 1e-7 deg.
+ZERO_LEVEL_DEG = 1e-12
 
 
 def _check_axis(axis) -> int:
@@ -349,7 +355,8 @@ class AxisComparison:
         return np.sqrt(np.mean(f * f, axis=0))
 
     def ratio(self, source: str) -> np.ndarray:
-        """max over axes / min over axes of level_deg, shape (n_rates,); nan where all are 0."""
+        """max over axes / min over axes of level_deg, shape (n_rates,); nan where every level is
+        at most ZERO_LEVEL_DEG (rounding of a zero error), inf where only the smallest is."""
         return _max_over_min(self.level_deg(source))
 
     def rotation_deg(self, source: str) -> np.ndarray:
@@ -360,7 +367,8 @@ class AxisComparison:
         return self.rotation_history_deg[source][..., -1]
 
     def rotation_ratio(self, source: str) -> np.ndarray:
-        """max over axes / min over axes of rotation_deg, shape (n_rates,); nan where all are 0."""
+        """max over axes / min over axes of rotation_deg, shape (n_rates,); nan where every one is
+        at most ZERO_LEVEL_DEG, inf where only the smallest is."""
         return _max_over_min(self.rotation_deg(source))
 
     def rate_index(self, rate_dps: float) -> int:
@@ -371,7 +379,8 @@ class AxisComparison:
 def _max_over_min(levels: np.ndarray) -> np.ndarray:
     hi, lo = levels.max(axis=-1), levels.min(axis=-1)
     with np.errstate(divide="ignore", invalid="ignore"):
-        return np.where(hi == 0, np.nan, hi / lo)
+        return np.where(hi <= ZERO_LEVEL_DEG, np.nan,
+                        np.where(lo <= ZERO_LEVEL_DEG, np.inf, hi / lo))
 
 
 def _expected_level(spec, rate, duration_s, accel_ms2, fs_hz, src, conventions) -> float:

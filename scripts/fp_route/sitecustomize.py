@@ -27,24 +27,36 @@ if _ROUTE == "libm":
     _NAMES = ("sin", "cos", "tan", "arcsin", "arccos", "arctan", "arctan2", "sinh", "cosh",
               "tanh", "exp", "exp2", "expm1", "log", "log2", "log10", "log1p", "power", "hypot")
 
-    def _perturbed(ufunc):
-        def call(*args, **kwargs):
-            out = ufunc(*args, **kwargs)
-            for r in (out if isinstance(out, tuple) else (out,)):
-                if isinstance(r, _np.ndarray) and r.dtype == _np.float64 and r.size:
-                    flip = (r.view(_np.uint64) & 2).astype(bool) & _np.isfinite(r)
-                    r[flip] = _np.nextafter(r[flip], _np.inf)
-            if isinstance(out, _np.float64) and _np.isfinite(out) and \
-                    int(_np.asarray(out).view(_np.uint64)) & 2:
-                out = _np.float64(_np.nextafter(out, _np.inf))
-            return out
-        call.__name__ = ufunc.__name__
-        call.__doc__ = ufunc.__doc__
-        call.ufunc = ufunc
-        return call
+    def _nudge(out):
+        """Results one ulp up where bit 1 of their mantissa is set: deterministic, ~half."""
+        for r in (out if isinstance(out, tuple) else (out,)):
+            if isinstance(r, _np.ndarray) and r.dtype == _np.float64 and r.size:
+                flip = (r.view(_np.uint64) & 2).astype(bool) & _np.isfinite(r)
+                r[flip] = _np.nextafter(r[flip], _np.inf)
+        if isinstance(out, _np.float64) and _np.isfinite(out) and \
+                int(_np.asarray(out).view(_np.uint64)) & 2:
+            out = _np.float64(_np.nextafter(out, _np.inf))
+        return out
+
+    class _Perturbed:
+        """A numpy ufunc whose results (its methods' too: outer, reduce, ...) are nudged."""
+
+        def __init__(self, ufunc):
+            self.ufunc = ufunc
+            self.__name__ = ufunc.__name__
+            self.__doc__ = ufunc.__doc__
+
+        def __call__(self, *args, **kwargs):
+            return _nudge(self.ufunc(*args, **kwargs))
+
+        def __getattr__(self, name):
+            attr = getattr(self.ufunc, name)
+            if callable(attr):
+                return lambda *a, **k: _nudge(attr(*a, **k))
+            return attr
 
     for _name in _NAMES:
-        setattr(_np, _name, _perturbed(getattr(_np, _name)))
+        setattr(_np, _name, _Perturbed(getattr(_np, _name)))
 elif _ROUTE in ("downward", "upward"):
     import ctypes
     import ctypes.util

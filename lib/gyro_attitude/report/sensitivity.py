@@ -32,9 +32,9 @@ noise_sigma
 n_runs
     Realisations behind the shift (0: exact).
 verdict
-    "default"; "unchanged" (shift exactly 0); "no effect" (|shift| below n_sigma Monte Carlo
-    standard errors, 3 by default, or below 1e-9 of the value: rounding); "effect"; "noise
-    spread" (the seed row of an id with noise: a spread, not a sensitivity).
+    "default"; "unchanged" (|shift| at most 1e-9 of the value + 1e-12 deg: rounding, written as
+    0); "no effect" (|shift| below n_sigma Monte Carlo standard errors, 3 by default);
+    "effect"; "noise spread" (the seed row of an id with noise: a spread, not a sensitivity).
 unit
     "deg".
 
@@ -67,9 +67,9 @@ from matplotlib.patches import Rectangle
 
 from .. import paper
 from ..experiment import SimOptions
-from ..sensitivity import (CLOSED_FORM, EFFECT, INDEPENDENT, NO_EFFECT, NOISE_SPREAD, PAIRED,
-                           ROBUST_REL, SIMULATED, SPREAD, UNCHANGED, SensitivityResult,
-                           SensitivityRow, max_abs_change, taylor_change_deg)
+from ..sensitivity import (CLOSED_FORM, EFFECT, INDEPENDENT, NEGLIGIBLE_ABS_DEG, NO_EFFECT,
+                           NOISE_SPREAD, PAIRED, ROBUST_REL, SIMULATED, SPREAD, UNCHANGED,
+                           SensitivityResult, SensitivityRow, max_abs_change, taylor_change_deg)
 from ..sensors import ErrorSources
 from .style import OKABE_ITO
 
@@ -191,11 +191,12 @@ def conditions_markdown(result: SensitivityResult) -> str:
             f"independent stream: other draws), {result.n_paired} paired realisations (the same "
             "draws as the first ones of the default) for every other choice, span in closed "
             "form (it changes the bias alone).")
-    lines.append(f"**Rule.** A variant has *no effect* when its shift is below "
-                 f"{result.n_sigma:g} Monte Carlo standard errors, or below "
-                 f"{result.negligible_rel:g} of the value (rounding); *unchanged* when it is "
-                 "exactly zero; otherwise an *effect*. The noise seed is reported as the spread "
-                 "of the number over the realisations, not as a sensitivity.")
+    lines.append(f"**Rule.** A variant leaves a number *unchanged* when its shift is at most "
+                 f"{result.negligible_rel:g} of the value plus {NEGLIGIBLE_ABS_DEG:g} deg: equal "
+                 "to floating-point rounding, and written as 0. It has *no effect* when its "
+                 f"shift is below {result.n_sigma:g} Monte Carlo standard errors; otherwise an "
+                 "*effect*. The noise seed is reported as the spread of the number over the "
+                 "realisations, not as a sensitivity.")
     return "\n\n".join(lines)
 
 
@@ -325,7 +326,7 @@ def what_we_see_markdown(result: SensitivityResult, robust_rel: float = ROBUST_R
             elif any(r.verdict == NO_EFFECT for r in rows):
                 desc.append(f"{what}: no effect")
             else:
-                desc.append(f"{what} exactly unchanged")
+                desc.append(f"{what} unchanged (to rounding)")
         meth = " / ".join(dict.fromkeys(mc.method[k, j] for k in range(len(ids))))
         lines.append(f"- {CHOICE_LABELS[c]} ({meth}): " + "; ".join(desc))
 
@@ -371,14 +372,14 @@ def plot_heatmap(result: SensitivityResult, title: str | None = None,
     title : str, optional
     floor : float, optional
         Bottom of the log colour scale (changes below it are drawn at it); default the rule's
-        rounding threshold result.negligible_rel (smaller changes are "no effect").
+        rounding threshold result.negligible_rel (smaller changes are "unchanged").
     robust_rel : float
         Effects at or above it are outlined and bold; marked on the colour bar.
 
     Returns
     -------
-    matplotlib Figure (colour-blind-safe cividis map). "0" on white: exactly unchanged; "–" on
-    grey: no effect (within the Monte Carlo noise or rounding); the seed column of an id with
+    matplotlib Figure (colour-blind-safe cividis map). "0" on white: unchanged (to rounding);
+    "–" on grey: no effect (within the Monte Carlo noise); the seed column of an id with
     noise, hatched and marked "±": its noise spread relative to the value. Ids with noise are
     in italics.
     """
@@ -439,9 +440,9 @@ def plot_heatmap(result: SensitivityResult, title: str | None = None,
                  "changes\n|value(variant) - value(default)| / |value(default)|, largest over "
                  "the choice's variants with an effect", loc="left")
     fig.text(0.01, 0.035, f"outlined, bold: an effect >= {robust_rel:.0%} (hinges on the "
-             f"choice).  0 on white: exactly unchanged.  – on grey: no effect (below "
-             f"{result.n_sigma:g} Monte Carlo standard errors, or below "
-             f"{result.negligible_rel:g} relative).", fontsize=7)
+             f"choice).  0 on white: unchanged (below {result.negligible_rel:g} relative: "
+             f"rounding).  – on grey: no effect (below {result.n_sigma:g} Monte Carlo "
+             "standard errors).", fontsize=7)
     fig.text(0.01, 0.008, f"italic ids carry noise: mean shifts over {result.n_seeds} "
              f"(independent) or {result.n_paired} (paired) realisations.  ± hatched: their "
              f"noise spread, std / |value| (not a sensitivity).  Below {floor:g}: drawn at "

@@ -33,8 +33,8 @@ import matplotlib.pyplot as plt
 import numpy as np
 from scipy import special
 
-from ..three_axes import (AXIS_NAMES, HOLDS_RATIO, PARTLY_RATIO, ROTATION_RTOL, AxisComparison,
-                          AxisHistories, GimbalStudy, max_ratio)
+from ..three_axes import (AXIS_NAMES, HOLDS_RATIO, PARTLY_RATIO, ROTATION_RTOL, ZERO_LEVEL_DEG,
+                          AxisComparison, AxisHistories, GimbalStudy, max_ratio)
 from .statistics import conditions_text
 from .style import OKABE_ITO, fixed_layout
 
@@ -94,7 +94,7 @@ def axes_rows(comparisons: Mapping[str, AxisComparison], prefix: str = PREFIX,
                                          unit="deg"))
                 if np.isfinite(ratio[i]):
                     rows.append(dict(quantity=f"{p}.ratio", value=float(ratio[i]), unit="1"))
-                if det and rot[i].max() > 0:
+                if det and rot[i].max() > ZERO_LEVEL_DEG:
                     rows.append(dict(quantity=f"{p}.rotation_ratio",
                                      value=float(c.rotation_ratio(s)[i]), unit="1"))
                 rows.append(dict(quantity=f"{p}.closed_form", value=float(c.expected_deg[s][i]),
