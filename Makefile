@@ -26,7 +26,7 @@ BUDGET_COMPARISON := $(if $(and $(EXAMPLE_GYROS),$(wildcard $(BUDGET_NOTEBOOK)))
 # the slowest first, so that -j2 packs the queue well
 ALL_EXECUTED := $(BUDGET_COMPARISON) $(call EXECUTED,$(EXTRA_NOTEBOOKS)) $(BUDGETS) $(call EXECUTED,$(FIG_NOTEBOOKS) $(LATE_NOTEBOOKS))
 
-.PHONY: help env strip test figures bench speed budget clean
+.PHONY: help env lock strip test figures bench speed budget clean
 help:  ## list the targets
 	@grep -E '^[a-zA-Z_%.-]+:.*## ' $(MAKEFILE_LIST) | sed -E 's/:.*## /\t/' | sort
 
@@ -35,12 +35,23 @@ $(STAMP): environment.txt pyproject.toml
 	@echo "[env] creating $(VENV) from environment.txt"
 	@rm -rf $(VENV)
 	@$(PYTHON) -m venv $(VENV)
-	@$(PY) -m pip install -q --disable-pip-version-check -r environment.txt 2> >(grep -v '^WARNING: Location' >&2)
-	@$(PY) -m pip install -q --disable-pip-version-check --no-deps -e . 2> >(grep -v '^WARNING: Location' >&2)
+	@$(PY) -m pip install -q --disable-pip-version-check --require-hashes -r environment.txt 2> >(grep -v '^WARNING: Location' >&2)
+	@$(PY) -m pip install -q --disable-pip-version-check --no-deps --no-build-isolation -e . 2> >(grep -v '^WARNING: Location' >&2)
 	@$(PY) -m ipykernel install --prefix $(VENV) --name $(KERNEL) --display-name "Python 3 ($(KERNEL))" >/dev/null
 	@touch $@
 
 env: $(STAMP)  ## create the project's virtual environment (.venv) from environment.txt
+
+# environment.txt is environment.in with every transitive dependency pinned and hashed; pip-tools
+# runs from a venv of its own, so that it never enters the project's environment
+LOCK_VENV := .venv-lock
+lock:  ## recompile environment.txt from environment.in (pinned, with hashes; needs the network)
+	@test -x $(LOCK_VENV)/bin/pip-compile || { $(PYTHON) -m venv $(LOCK_VENV) && \
+	  $(LOCK_VENV)/bin/pip install -q --disable-pip-version-check pip-tools==7.7.0; }
+	@{ sed -n '1,5p' environment.txt; echo; \
+	  $(LOCK_VENV)/bin/pip-compile --generate-hashes --allow-unsafe --strip-extras --no-header \
+	    --no-emit-index-url --no-emit-find-links -q -o - environment.in; } > environment.txt.tmp
+	@mv environment.txt.tmp environment.txt
 
 # The source notebooks carry no outputs: a reader who saved outputs in Jupyter keeps every edit
 # to the cells, and loses only the outputs (nbstripout writes a file only when it changes it).

@@ -26,7 +26,7 @@ from . import attitude, closed_form, experiment, sensors, units
 from .experiment import SimOptions, simulate
 from .sensors import Conventions, ErrorSources, GyroSpec, get_gyro, load_spec, load_table1
 
-__version__ = "0.2.0"
+__version__ = "0.3.0"
 
 __all__ = ["attitude", "closed_form", "experiment", "sensors", "units", "simulate",
            "SimOptions", "Conventions", "ErrorSources", "GyroSpec", "get_gyro", "load_spec",

@@ -24,10 +24,13 @@ RTOL = 1e-7
 ATOL = 1e-12
     Absolute floor, in the file's own unit (mostly degrees): a value that is 0 on one machine and
     1e-15 on another (a shift that cancels exactly in exact arithmetic) is the same value.
-IMAGE_RMS_TOL = 0.1
+IMAGE_RMS_TOL = 0.5
     RMS difference of two PNGs on the 0-255 scale (matplotlib.testing.compare, as pytest-mpl
-    uses it). A few dozen pixels off by 1/255, what a last-bit move of a curve draws, is ~0.01; a
-    curve or a label moved by one pixel is ~1 or more.
+    uses it; its default is 2). What a last-bit move of the data draws: a few hundred pixels off
+    by 1/255 in anti-aliased edges (rms 0.05 seen between two machines), or a handful of pixels
+    of a marker's edge that cross a pixel boundary (6 pixels, rms 0.23 seen on the second code
+    path). What a real move draws: a star marker shifted by one pixel ~1, a curve shifted by one
+    pixel ~5, a changed digit in a label ~1 to 2.
 Printed numbers
     A number printed with few digits in prose, markdown or SVG coordinates (%f) can flip its
     last digit when the value lies next to a rounding boundary. A number with a decimal point or
@@ -76,7 +79,7 @@ __all__ = ["RTOL", "ATOL", "IMAGE_RMS_TOL", "Difference", "compare_numbers", "co
 
 RTOL = 1e-7
 ATOL = 1e-12
-IMAGE_RMS_TOL = 0.1
+IMAGE_RMS_TOL = 0.5
 
 # A number standing on its own: not part of a word or id ("fig05", "p1a2b3c4d5"), with its sign.
 _NUMBER = re.compile(r"(?<![\w.])[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?(?![\w.])")
