@@ -500,10 +500,10 @@ class AxisHistories:
 
     def ratio_at(self, t_s: float) -> float:
         """max over axes / min over axes of |excited error| at update time t_s (else
-        ValueError); inf when the smallest is 0."""
+        ValueError), as AxisComparison.ratio: nan when every error is at most ZERO_LEVEL_DEG, inf
+        when only the smallest is."""
         i = grid_index(self.t_s, t_s, "t_s", "attitude update time")
-        lev = np.abs(self.excited_deg[:, i])
-        return float(lev.max() / lev.min()) if lev.min() > 0 else float("inf")
+        return float(_max_over_min(np.abs(self.excited_deg[:, i])))
 
 
 def axis_histories(comparison: AxisComparison, rate_dps: float = 10.0,

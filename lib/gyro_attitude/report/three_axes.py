@@ -374,19 +374,20 @@ def plot_axes_comparison(comparisons: Mapping[str, AxisComparison],
             ax = axes[i, j]
             for a, an in enumerate(AXIS_NAMES):
                 lev = levels[:, i, a]
-                ax.bar(x + (a - 1) * w, np.where(lev > 0, lev, np.nan), w,
+                # a level at rounding of a zero error (ZERO_LEVEL_DEG) is drawn as the 0 it is
+                ax.bar(x + (a - 1) * w, np.where(lev > ZERO_LEVEL_DEG, lev, np.nan), w,
                        color=AXIS_COLOURS[an],
                        label=f"rate on {an}, {an} error" if (i == 0 and first) else None)
             exp = expected[:, i]
-            ax.hlines(np.where(exp > 0, exp, np.nan), x - 1.6 * w, x + 1.6 * w, color="black",
+            ax.hlines(np.where(exp > ZERO_LEVEL_DEG, exp, np.nan), x - 1.6 * w, x + 1.6 * w, color="black",
                       lw=1.2, label=("closed form (first order; noise: std)"
                                      if (i == 0 and first) else None))
             ax.set_yscale("log")
-            allpos = levels[:, i][levels[:, i] > 0]
+            allpos = levels[:, i][levels[:, i] > ZERO_LEVEL_DEG]
             lo, hi = allpos.min(), allpos.max()
             ax.set_ylim(lo / 4, hi * 3)
             for k in range(len(srcs)):
-                if np.all(levels[k, i] == 0):
+                if np.all(levels[k, i] <= ZERO_LEVEL_DEG):
                     ax.text(x[k], lo / 2, "0\n(S = 0)", ha="center", va="center", fontsize=7)
             ax.set_xticks(x, labels, fontsize=7.5)
             ax.set_ylabel("|final error| [deg]")
@@ -403,7 +404,8 @@ def plot_axes_comparison(comparisons: Mapping[str, AxisComparison],
                             label=(f"95 % sampling interval ({n_real} realisations)"
                                    if first else None))
         with np.errstate(divide="ignore", invalid="ignore"):
-            rel = np.where(expected[..., None] > 0, levels / expected[..., None], np.nan)
+            rel = np.where(expected[..., None] > ZERO_LEVEL_DEG, levels / expected[..., None],
+                           np.nan)
         for i, r in enumerate(c.rates_dps):
             for a, an in enumerate(AXIS_NAMES):
                 ax.plot(x + (a - 1) * w, rel[:, i, a], ls="none",
