@@ -30,13 +30,13 @@ def test_verdict_rule_on_hand_computed_cases():
     assert v(1.2, 0.6, n_sigma=2) == "effect"            # at the threshold: not below it
     assert v(1.0, 0.6) == "no effect" and v(1.9, 0.6) == "effect"   # default 3 sigma: 1.8
     assert v(0.0, 0.6) == "unchanged" and v(0.0, 0.0) == "unchanged"
-    # rounding: at most 1e-9 of the value + 1e-12 deg is unchanged, whatever the standard error
-    assert v(1e-12, 0.0, default_value=10.0) == "unchanged"       # 1e-12 <= 1e-8 + 1e-12
-    assert v(-1e-8, 0.6, default_value=10.0) == "unchanged"
-    assert v(2e-8, 0.0, default_value=10.0) == "effect"           # 2e-8 > 1.0000001e-8
+    # rounding: at most 1e-8 of the value + 1e-12 deg is unchanged, whatever the standard error
+    assert v(1e-12, 0.0, default_value=10.0) == "unchanged"       # 1e-12 <= 1e-7 + 1e-12
+    assert v(-1e-7, 0.6, default_value=10.0) == "unchanged"
+    assert v(2e-7, 0.0, default_value=10.0) == "effect"           # 2e-7 > 1.00001e-7
     assert v(2e-12, 0.0, default_value=10.0, negligible_rel=0.0) == "effect"   # > 1e-12 deg
     assert v(5e-13, 0.0, default_value=0.0) == "unchanged"        # a default of 0: 1e-12 deg
-    assert sensitivity.rounding_floor(-10.0) == pytest.approx(1e-8 + 1e-12, rel=1e-15)
+    assert sensitivity.rounding_floor(-10.0) == pytest.approx(1e-7 + 1e-12, rel=1e-15)
     for bad, match in ((dict(shift=np.nan, std_error=0.1), "shift"),
                        (dict(shift=1.0, std_error=-0.1), "std_error"),
                        (dict(shift=1.0, std_error=0.1, n_sigma=0.0), "n_sigma"),
@@ -164,7 +164,7 @@ def test_no_verdict_flips_on_rounding_noise():
     v = sensitivity.verdict
     cases = [((0.0, 0.0, 2.5), "unchanged"), ((0.0, 0.6, 2.5), "unchanged"),
              ((1.0, 0.6, 2.5), "no effect"), ((1.9, 0.6, 2.5), "effect"),
-             ((2e-8, 0.0, 10.0), "effect"), ((-3e-9, 0.0, 10.0), "unchanged")]
+             ((2e-7, 0.0, 10.0), "effect"), ((-3e-8, 0.0, 10.0), "unchanged")]
     for (shift, se, default), expected in cases:
         for e in (-1e-12, 0.0, 1e-12):
             moved = shift * (1 + e) if shift else e * default

@@ -123,7 +123,13 @@ def test_gimbal_lock_blows_up_euler_not_rotation_angle():
     assert np.all(np.abs(np.diff(rot, axis=-1)).max(axis=-1) < 1e-5)
     rows = {r["quantity"]: r["value"] for r in report.gimbal_rows({"laser": st})}
     assert len(rows) == 2 * 10
-    assert rows["three_axes.gimbal.laser.pitch10dps.max_abs_roll_error"] > 90.0
+    # the rows skip the updates at the lock itself (undefined there): next to it the Euler
+    # errors still exceed the rotation-angle error several times (x5.4 at 10 deg/s, x97 at 9
+    # deg/s, whose last update before the lock is 0.036 deg from it)
+    for tag, factor in (("pitch10dps", 3.0), ("pitch9dps", 30.0)):
+        p = f"three_axes.gimbal.laser.{tag}"
+        assert rows[f"{p}.max_abs_roll_error"] > factor * rows[f"{p}.max_rotation_error"]
+        assert rows[f"{p}.max_abs_yaw_error"] > factor * rows[f"{p}.max_rotation_error"]
     assert_allclose(rows["three_axes.gimbal.laser.pitch9dps.clean_final_pitch"], 90.0,
                     atol=1e-6)
     assert rows["three_axes.gimbal.laser.pitch9dps.max_rotation_error"] == rot[0].max()
@@ -376,3 +382,21 @@ def test_figures_have_labelled_axes():
     assert fig.axes[-1].get_xlabel() == "time [s]"
     assert len(fig.axes[1].lines) == 5                # 3 Euler errors, eps, the 90 deg mark
     plt.close(fig)
+
+
+def test_gimbal_summary_skips_the_updates_at_the_lock_itself():
+    # 9 deg/s for 10 s ends exactly on +-90 deg pitch: there roll and yaw are undefined and the
+    # Euler error is whatever rounding makes it (1 deg on one machine, 180 on another)
+    opts = SimOptions(fs_hz=200.0)
+    st = three_axes.gimbal_study("MEMS", (9.0,), duration_s=10.0, options=opts)
+    pitch = st.pitch.run.clean_deg[0, :, 1]
+    assert abs(90.0 - abs(pitch[-1])) <= three_axes.GIMBAL_LOCK_TOL_DEG
+    s = report.gimbal_summary(st, 0)
+    e = st.pitch.run.error_deg[0]
+    kept = [k for k in range(len(pitch)) if abs(90.0 - abs(pitch[k])) > 1e-6]
+    assert len(kept) == len(pitch) - 1
+    for a in range(3):
+        assert s.max_abs_error[a] == max(abs(e[k, a]) for k in kept)
+        assert s.max_step_error[a] == max(abs(e[k, a] - e[k - 1, a]) for k in kept[1:])
+    # the rotation-angle error keeps every update, the lock included
+    assert s.final_rotation_error == st.pitch.rotation_error_deg[0][-1]

@@ -115,7 +115,8 @@ __all__ = ["CHOICES", "INTEGRATOR_CHOICES", "MODEL_CHOICES", "METHODS", "VERDICT
            "CLOSED_FORM", "SIMULATED", "PAIRED", "INDEPENDENT", "SPREAD", "DEFAULT",
            "UNCHANGED", "NO_EFFECT", "EFFECT", "NOISE_SPREAD",
            "DEFAULT_VARIANTS", "N_SEEDS", "N_PAIRED", "NO_EFFECT_SIGMAS", "ROBUST_REL",
-           "NEGLIGIBLE_REL", "NEGLIGIBLE_ABS_DEG", "rounding_floor", "NUMERIC_IDS", "is_noisy", "method_of", "base_values",
+           "NEGLIGIBLE_REL", "NEGLIGIBLE_ABS_DEG", "rounding_floor", "NUMERIC_IDS", "is_noisy",
+           "method_of", "base_values",
            "resolve_variants", "verdict", "paired_shift", "independent_shift",
            "spread_std_error", "ensemble_roll_deg", "case_ensemble_deg", "SensitivityRow",
            "SensitivityResult", "sensitivity_table", "ChangeMatrix", "max_abs_change",
@@ -148,7 +149,10 @@ N_SEEDS = 30            # realisations of each independent ensemble (and of the 
 N_PAIRED = 10           # realisations of each paired (common-random-numbers) ensemble
 NO_EFFECT_SIGMAS = 3.0  # a shift below this many Monte Carlo standard errors is "no effect"
 ROBUST_REL = 0.01       # a value is robust if no choice moves it by as much (relative)
-NEGLIGIBLE_REL = 1e-9   # below it a relative change is rounding or truncation: "unchanged"
+# below it a relative change is rounding or truncation: "unchanged". Rounding every operation
+# the same way (the directed-rounding route of scripts/fp_route) moves these values by up to
+# 1.4e-9 relative; another machine's rounding by ~1e-12.
+NEGLIGIBLE_REL = 1e-8
 # the absolute rounding floor, for a default value of 0 (e.g. a FOG's acceleration term): float64
 # roundoff of the roll angles of these runs (<= a few deg) is far below it
 NEGLIGIBLE_ABS_DEG = 1e-12

@@ -77,7 +77,7 @@ from .units import DEG, RAD
 __all__ = ["AXIS_NAMES", "SOURCES", "DEFAULT_RATES_DPS", "GIMBAL_RATES_DPS", "HOLDS_RATIO",
            "PARTLY_RATIO", "ROTATION_RTOL", "is_random", "axis_profile", "rotation_error_deg",
            "QuatRun", "quaternion_run", "excited_final_errors", "AxisComparison",
-           "ZERO_LEVEL_DEG", "compare_axes", "max_ratio", "AxisHistories", "axis_histories",
+           "ZERO_LEVEL_DEG", "GIMBAL_LOCK_TOL_DEG", "compare_axes", "max_ratio", "AxisHistories", "axis_histories",
            "GimbalStudy",
            "gimbal_study"]
 
@@ -105,6 +105,11 @@ ROTATION_RTOL = 1e-6
 # formed from it, so that no row or verdict depends on the last bit. Real levels here are
 # >= 1e-7 deg.
 ZERO_LEVEL_DEG = 1e-12
+# Euler roll and yaw are undefined at +-90 deg pitch; within this of it their errors are decided
+# by rounding (9 deg/s x 10 s ends exactly on the lock, and a yaw error there is 1 deg on one
+# machine, 180 deg on another), so Euler-error summaries skip those updates. The
+# rotation-angle error (T1) stays defined and keeps them.
+GIMBAL_LOCK_TOL_DEG = 1e-6
 
 
 def _check_axis(axis) -> int:

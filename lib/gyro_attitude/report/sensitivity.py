@@ -32,7 +32,7 @@ noise_sigma
 n_runs
     Realisations behind the shift (0: exact).
 verdict
-    "default"; "unchanged" (|shift| at most 1e-9 of the value + 1e-12 deg: rounding, written as
+    "default"; "unchanged" (|shift| at most 1e-8 of the value + 1e-12 deg: rounding, written as
     0); "no effect" (|shift| below n_sigma Monte Carlo standard errors, 3 by default);
     "effect"; "noise spread" (the seed row of an id with noise: a spread, not a sensitivity).
 unit

@@ -33,8 +33,9 @@ import matplotlib.pyplot as plt
 import numpy as np
 from scipy import special
 
-from ..three_axes import (AXIS_NAMES, HOLDS_RATIO, PARTLY_RATIO, ROTATION_RTOL, ZERO_LEVEL_DEG,
-                          AxisComparison, AxisHistories, GimbalStudy, max_ratio)
+from ..three_axes import (AXIS_NAMES, GIMBAL_LOCK_TOL_DEG, HOLDS_RATIO, PARTLY_RATIO,
+                          ROTATION_RTOL, ZERO_LEVEL_DEG, AxisComparison, AxisHistories,
+                          GimbalStudy, max_ratio)
 from .statistics import conditions_text
 from .style import OKABE_ITO, fixed_layout
 
@@ -136,7 +137,9 @@ class GimbalSummary:
     ----------
     rate_dps : float
     max_abs_error, max_step_error : ndarray, shape (3,)
-        Largest |Euler error| of roll, pitch, yaw, and largest change between two updates.
+        Largest |Euler error| of roll, pitch, yaw, and largest change between two updates,
+        over the updates whose clean pitch is farther than GIMBAL_LOCK_TOL_DEG from +-90 deg
+        (at the lock itself roll and yaw are undefined: rounding decides them).
     max_rotation_error, final_rotation_error, max_step_rotation_error : float
         Of the rotation-angle error (T1).
     clean_final_pitch : float
@@ -155,8 +158,10 @@ def gimbal_summary(study: GimbalStudy, i: int) -> GimbalSummary:
     """The summary of the i-th pitch rate of a gimbal-lock study."""
     e = study.pitch.run.error_deg[i]
     rot = study.pitch.rotation_error_deg[i]
-    return GimbalSummary(float(study.rates_dps[i]), np.abs(e).max(axis=0),
-                         np.abs(np.diff(e, axis=0)).max(axis=0), float(rot.max()),
+    defined = np.abs(90.0 - np.abs(study.pitch.run.clean_deg[i, :, 1])) > GIMBAL_LOCK_TOL_DEG
+    step_defined = defined[1:] & defined[:-1]
+    return GimbalSummary(float(study.rates_dps[i]), np.abs(e[defined]).max(axis=0),
+                         np.abs(np.diff(e, axis=0)[step_defined]).max(axis=0), float(rot.max()),
                          float(rot[-1]), float(np.abs(np.diff(rot)).max()),
                          float(study.pitch.run.clean_deg[i, -1, 1]))
 
@@ -301,7 +306,9 @@ def three_axes_markdown(comparisons: Mapping[str, AxisComparison],
             s = gimbal_summary(st, i)
             parts.append(
                 f"at {s.rate_dps:g} deg/s on pitch (clean pitch at the end "
-                f"{s.clean_final_pitch:.4g} deg) the roll and yaw errors reach "
+                f"{s.clean_final_pitch:.4g} deg) the roll and yaw errors reach, outside "
+                f"{GIMBAL_LOCK_TOL_DEG:g} deg of the lock itself (where roll and yaw are "
+                "undefined and rounding decides them), "
                 f"{s.max_abs_error[0]:.4g} and {s.max_abs_error[2]:.4g} deg (largest jump "
                 f"between two updates {s.max_step_error[0]:.3g} deg), the rotation-angle error "
                 f"at most {s.max_rotation_error:.3g} deg (largest jump "
