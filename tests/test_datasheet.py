@@ -8,15 +8,18 @@ import numpy as np
 import pytest
 from numpy.testing import assert_allclose
 
-from gyro_attitude import closed_form, datasheet, sensors
-from gyro_attitude.datasheet import (DATASHEET_FIELDS, is_datasheet, load_datasheet,
-                                     parse_quantity, spec_from_datasheet)
-from gyro_attitude.sensors import ErrorSources, load_spec, measure, resolve_gyro
+from gyro_attitude import closed_form, datasheet, gyros, sensors
+from gyro_attitude.datasheet import (DATASHEET_FIELDS, is_datasheet, parse_quantity,
+                                     spec_from_datasheet)
+from gyro_attitude.gyros import load_datasheet, load_spec, resolve_gyro
+from gyro_attitude.sensors import ErrorSources, measure
 
 # unit conversions and rounding: a few products and one division per value
 R = 1e-14
 RAD_DEG = 180 / math.pi
 G0 = 9.80665
+# the ADEV floor of flicker rate noise per unit of IEEE Std 952's B, typed from the standard
+FLOOR = math.sqrt(2 * math.log(2) / math.pi)
 
 # (field, printed value, GyroSpec field, value there) -- the last typed from a hand calculation
 SPELLINGS = [
@@ -52,8 +55,10 @@ SPELLINGS = [
     ("noise_density", "12.6 deg/h/sqrt(Hz)", "noise_density_dps_per_rtHz", 12.6 / 3600),
     ("noise_density", "0.21 deg/sqrt(h)", "noise_density_dps_per_rtHz", 0.21 / 60),
     ("noise_density", "3.5 mdps/sqrt(Hz)", "noise_density_dps_per_rtHz", 0.0035),
-    ("bias_instability", "0.05 deg/h", "bias_instability_dps", 0.05 / 3600),
-    ("bias_instability", "3 arcsec/h", "bias_instability_dps", 3 / 3600 / 3600),
+    # the Allan-deviation minimum as printed: B = minimum / sqrt(2 ln 2 / pi)
+    ("bias_instability", "0.05 deg/h", "bias_instability_dps", 0.05 / 3600 / FLOOR),
+    ("bias_instability", "3 arcsec/h", "bias_instability_dps", 3 / 3600 / 3600 / FLOOR),
+    ("bias_instability_ieee952_B", "0.05 deg/h", "bias_instability_dps", 0.05 / 3600),
     ("rate_random_walk", "0.1 (deg/h)/sqrt(h)", "rate_random_walk_dps_per_rts", 0.1 / 216000),
     ("rate_random_walk", "0.1 deg/h/sqrt(h)", "rate_random_walk_dps_per_rts", 0.1 / 216000),
     ("rate_random_walk", "0.1 deg/h^1.5", "rate_random_walk_dps_per_rts", 0.1 / 216000),
@@ -121,8 +126,9 @@ def test_minimal_datasheet_and_defaults():
 
 BAD = {
     "wrong dimension": ({"bias_instability": "0.05 deg"},
-                        "bias_instability: expected an angular rate such as '0.05 deg/h', got "
-                        "'0.05 deg' \\(dimension \\[angle\\]\\)"),
+                        "bias_instability: expected an angular rate \\(the Allan-deviation "
+                        "minimum\\) such as '0.05 deg/h', got '0.05 deg' \\(dimension "
+                        "\\[angle\\]\\)"),
     "wrong dimension ARW": ({"angle_random_walk": "0.012 deg/h"},
                             "angle_random_walk: expected an angle random walk such as '0.012 "
                             "deg/sqrt\\(h\\)', got '0.012 deg/h' \\(dimension \\[angle\\] / "
@@ -130,7 +136,7 @@ BAD = {
     "wrong dimension range": ({"range": "490 Hz"}, "range: expected an angular rate.*"
                               "dimension 1 / \\[time\\]"),
     "rate instead of RRW": ({"rate_random_walk": "0.1 deg/h"}, "rate_random_walk: expected"),
-    "percent bias without span": ({"bias": "0.1 %"}, "bias: .*needs the words: '0.1 % of span'"),
+    "percent bias without span": ({"bias": "0.1 %"}, "bias: .*needs the words: '0.1 % FS'"),
     "rate of span": ({"bias": "0.5 deg/h of span"}, "bias: .*'0.1 % of span'"),
     "bare number in a string": ({"range": "490"}, "range: expected .*got '490' "
                                 "\\(dimensionless\\)"),
@@ -152,6 +158,18 @@ BAD = {
     "zero bandwidth": ({"bandwidth": "0 Hz"}, "bandwidth: .*must be > 0"),
     "unknown field": ({"colour": "blue"}, "colour: unknown datasheet field; allowed: name, "
                       "range"),
+    "typo": ({"bais": "1 deg/s"}, "bais: unknown datasheet field \\(did you mean 'bias'\\?\\)"),
+    "typo in a long name": ({"angle_random_wlak": "1 deg/sqrt(h)"},
+                            "did you mean 'angle_random_walk'"),
+    "both bias instabilities": ({"bias_instability": "1 deg/h",
+                                 "bias_instability_ieee952_B": "1.5 deg/h"},
+                                "bias_instability_ieee952_B: give at most one .* got both"),
+    "bias above the range": ({"bias": "500 deg/s"},
+                             "bias: '500 deg/s': 500.0 deg/s is at or above the range"),
+    "huge bias": ({"bias": "1e30 deg/h"}, "bias: '1e30 deg/h': .* at or above the range"),
+    "huge range": ({"range": "1e12 dps"}, "range: '1e12 dps': .* more than any gyro"),
+    "noise that saturates": ({"angle_random_walk": "1e6 deg/sqrt(h)"},
+                             "angle_random_walk: '1e6 deg/sqrt\\(h\\)': .* saturate on noise"),
     "both noise fields": ({"noise_density": "0.0002 deg/s/sqrt(Hz)"},
                           "noise_density: give exactly one of angle_random_walk .* got both"),
     "empty name": ({"name": " "}, "name: expected a non-empty string"),
@@ -186,7 +204,9 @@ def test_requirements_table():
         "name", "range", "bandwidth", "bias", "scale_factor_error"]
     assert [k for k, r in req.items() if r.startswith("one of")] == list(datasheet.NOISE_FIELDS)
     assert [k for k, r in req.items() if r == "optional"] == [
-        "bias_instability", "rate_random_walk", "accel_sensitivity", "scale_factor"]
+        "rate_random_walk", "accel_sensitivity", "scale_factor"]
+    assert [k for k, r in req.items() if "at most one of" in r] == list(
+        datasheet.BIAS_INSTABILITY_FIELDS)
 
 
 def test_parse_quantity_bad_field():
@@ -215,24 +235,25 @@ def test_format_detection():
 def test_shipped_datasheets_load():
     expected = {  # GyroSpec values typed from the files, converted by hand
         "consumer_mems": dict(range_dps=2000.0, bandwidth_Hz=200.0, bias_dps=1.0,
-                              noise_density_dps_per_rtHz=0.005, bias_instability_dps=10 / 3600,
+                              noise_density_dps_per_rtHz=0.005,
+                              bias_instability_dps=10 / 3600 / FLOOR,
                               rate_random_walk_dps_per_rts=0.0, scale_factor_error_pct=1.0,
                               accel_sensitivity_dps_per_g=0.1, scale_factor_mV_per_dps=0.0),
         "tactical_fog": dict(range_dps=490.0, bandwidth_Hz=440.0, bias_dps=0.5 / 3600,
                              noise_density_dps_per_rtHz=0.012 / 60,
-                             bias_instability_dps=0.05 / 3600,
+                             bias_instability_dps=0.05 / 3600 / FLOOR,
                              rate_random_walk_dps_per_rts=0.02 / 216000,
                              scale_factor_error_pct=0.005,
                              accel_sensitivity_dps_per_g=1 / 3600, scale_factor_mV_per_dps=10.0),
         "navigation_rlg": dict(range_dps=400.0, bandwidth_Hz=200.0, bias_dps=0.005 / 3600,
                                noise_density_dps_per_rtHz=0.002 / 60,
-                               bias_instability_dps=0.002 / 3600,
+                               bias_instability_dps=0.002 / 3600 / FLOOR,
                                rate_random_walk_dps_per_rts=0.0, scale_factor_error_pct=5e-4,
                                accel_sensitivity_dps_per_g=0.0, scale_factor_mV_per_dps=0.0),
     }
-    assert set(expected) == set(datasheet.SHIPPED_DATASHEETS)
+    assert set(expected) == set(gyros.SHIPPED_DATASHEETS)
     for name, values in expected.items():
-        path = datasheet.datasheet_path(name)
+        path = gyros.datasheet_path(name)
         raw = json.loads(path.read_text())
         assert "source" in raw and raw["source"].startswith("invented but typical of")
         spec = load_datasheet(path)
@@ -248,12 +269,12 @@ def test_shipped_datasheets_load():
 
 def test_datasheet_path_unknown():
     with pytest.raises(ValueError, match="name: unknown shipped datasheet 'fog'"):
-        datasheet.datasheet_path("fog")
+        gyros.datasheet_path("fog")
 
 
 def test_resolve_gyro_unknown_name_lists_both_kinds():
     with pytest.raises(ValueError, match="unknown gyro 'ring laser'.*MEMS, FOG, laser.*"
-                                         "consumer_mems, navigation_rlg, tactical_fog"):
+                                         "consumer_mems, tactical_fog, navigation_rlg"):
         resolve_gyro("ring laser")
 
 
@@ -296,3 +317,92 @@ def test_one_registry_with_angle_as_a_dimension():
     assert str(q.dimensionality) == "[angle]"
     # g is standard gravity, not the gram
     assert_allclose(datasheet.UREG.Quantity("1 g").to("m/s**2").magnitude, G0, rtol=R)
+
+
+# --------------------------------------------------------------------------- as printed
+
+# Lines as they appear on datasheets (field, text, GyroSpec field, value there, what is noted).
+# Values converted by hand; "%FS" is percent of the range R (full scale), not of 2 R.
+AS_PRINTED = [
+    ("range", "±2000 °/s", "range_dps", 2000.0, "plus-minus"),
+    ("range", "+/-490 deg/s", "range_dps", 490.0, "plus-minus"),
+    ("range", "+-1 dps", "range_dps", 1.0, "plus-minus"),
+    ("bias_instability", "≤0.05 °/hr", "bias_instability_dps", 0.05 / 3600 / FLOOR, "at most"),
+    ("bias_instability", "<=0.05 deg/hr", "bias_instability_dps", 0.05 / 3600 / FLOOR,
+     "at most"),
+    ("bias_instability", "0.5 °/h typ", "bias_instability_dps", 0.5 / 3600 / FLOOR, "typical"),
+    ("bias_instability", "2 °/h (typ.)", "bias_instability_dps", 2 / 3600 / FLOOR, "typical"),
+    ("angle_random_walk", "0.15 °/√h rms", "noise_density_dps_per_rtHz", 0.15 / 60,
+     "root mean square"),
+    ("noise_density", "0.0035 °/s/rt-Hz", "noise_density_dps_per_rtHz", 0.0035, ""),
+    ("angle_random_walk", "0.15 deg/rt(hr)", "noise_density_dps_per_rtHz", 0.15 / 60, ""),
+    ("angle_random_walk", "0.15 deg/hr^1/2", "noise_density_dps_per_rtHz", 0.15 / 60, ""),
+    ("angle_random_walk", "0.15 deg/hr^(1/2) (1 sigma)", "noise_density_dps_per_rtHz",
+     0.15 / 60, "one standard deviation"),
+    ("angle_random_walk", "0.15 º/√h", "noise_density_dps_per_rtHz", 0.15 / 60, ""),
+    ("noise_density", "14 m°/s/√Hz", "noise_density_dps_per_rtHz", 0.014, ""),
+    ("noise_density", "3.5 mdps/√hz", "noise_density_dps_per_rtHz", 0.0035, ""),
+    ("noise_density", "35 μ°/s/√Hz 1σ", "noise_density_dps_per_rtHz", 35e-6,
+     "one standard deviation"),
+    ("noise_density", "35 µ°/s/√Hz", "noise_density_dps_per_rtHz", 35e-6, ""),
+    ("bandwidth", "440 hz", "bandwidth_Hz", 440.0, ""),
+    ("scale_factor_error", "±500 PPM", "scale_factor_error_pct", 0.05, "plus-minus"),
+    ("scale_factor_error", "0.1 % max", "scale_factor_error_pct", 0.1, "maximum"),
+    ("scale_factor", "10 mV/°/s", "scale_factor_mV_per_dps", 10.0, ""),
+    ("scale_factor", "0.8 mV/deg/s", "scale_factor_mV_per_dps", 0.8, ""),
+    ("bias", "±1 °/s", "bias_dps", 1.0, "plus-minus"),
+    ("bias", "0.1 % FS", "bias_pct_range", 0.1, ""),
+    ("bias", "0.1 %FS", "bias_pct_range", 0.1, ""),
+    ("bias", "0.1 % of FS", "bias_pct_range", 0.1, ""),
+    ("bias", "0.1 % of full scale", "bias_pct_range", 0.1, ""),
+    ("bias", "±0.1 % F.S.", "bias_pct_range", 0.1, "plus-minus"),
+    ("bias", "0.1 % of span", "bias_pct_span", 0.1, ""),
+]
+
+
+@pytest.mark.parametrize("field, text, gyro_field, expected, noted", AS_PRINTED)
+def test_values_as_printed(field, text, gyro_field, expected, noted):
+    r = datasheet.parse_value(field, text)
+    assert r.gyro_field == gyro_field
+    assert_allclose(r.value, expected, rtol=R)
+    if noted:
+        assert noted in r.note and repr(text) in r.note
+    elif field != "bias_instability":
+        assert r.note == ""
+
+
+def test_milli_before_a_degree_sign_is_millidegree_not_metre():
+    # "m°/s" read as metre x degree / s would have had the dimension [length] [angle] / [time]
+    assert_allclose(parse_quantity("range", "2000 m°/s")[1], 2.0, rtol=R)
+    assert_allclose(parse_quantity("range", "2000 mdeg/s")[1], 2.0, rtol=R)
+
+
+def test_percent_of_full_scale_is_of_the_range():
+    # a +-2000 deg/s gyro: 0.1 % FS is 2 deg/s; 0.1 % of span is 0.1 % of 2 x 2000 = 4 deg/s
+    fs = spec_from_datasheet({**MINIMAL, "range": "±2000 °/s", "bias": "0.1 % FS"})
+    assert fs.bias_pct_span == 0.0
+    assert_allclose(fs.bias_dps, 2.0, rtol=R)
+    span = spec_from_datasheet({**MINIMAL, "range": "±2000 °/s", "bias": "0.1 % of span"})
+    assert_allclose(sensors.bias_rps(span) * RAD_DEG, 4.0, rtol=R)
+    # percent of the range whatever the span convention
+    for conv in (sensors.Conventions(), sensors.Conventions(span="range")):
+        assert_allclose(sensors.bias_rps(fs, conv) * RAD_DEG, 2.0, rtol=R)
+
+
+def test_bias_instability_is_the_allan_minimum_and_B_has_its_own_name():
+    floor = spec_from_datasheet({**MINIMAL, "bias_instability": "0.05 deg/h"})
+    ieee = spec_from_datasheet({**MINIMAL, "bias_instability_ieee952_B": "0.05 deg/h"})
+    # the model's Allan floor is what the vendor printed: 0.664 B = 0.05 deg/h
+    assert_allclose(sensors.FLICKER_ADEV_FACTOR * floor.bias_instability_dps, 0.05 / 3600,
+                    rtol=R)
+    assert_allclose(ieee.bias_instability_dps, 0.05 / 3600, rtol=R)
+    spec, notes = datasheet.read_datasheet({**MINIMAL, "bias_instability": "≤0.05 °/hr typ"})
+    assert spec == floor
+    (note,) = notes
+    assert note.startswith("bias_instability: '≤0.05 °/hr typ' read as")
+    assert "Allan-deviation minimum" in note and "at most" in note and "typical" in note
+
+
+def test_a_word_that_only_starts_like_a_suffix_is_not_dropped():
+    with pytest.raises(ValueError, match="unknown unit"):
+        parse_quantity("range", "490 deg/styp")

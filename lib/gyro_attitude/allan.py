@@ -89,9 +89,10 @@ import numpy as np
 
 from ._validate import check_count, check_open_unit, check_positive, grid_index
 from .experiment import SimOptions, n_samples, check_options
+from .gyros import resolve_gyro
 from .sensors import (FLICKER_ADEV_FACTOR, Conventions, ErrorSources, GyroSpec, bias_rps,
                       flicker_gm_terms, gauss_markov_avar, measure, noise_sigma_rps,
-                      resolve_gyro, scale_factor_error)
+                      scale_factor_error)
 from .units import DEG, RAD
 
 def _allantools():

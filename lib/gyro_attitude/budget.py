@@ -122,8 +122,9 @@ import numpy as np
 from . import closed_form
 from ._validate import check_count, check_nonnegative, check_positive, grid_index, is_real
 from .experiment import SimOptions, constant_profile, simulate, check_options
+from .gyros import EXAMPLE_GYRO_JSON, example_gyro_path, resolve_gyro
 from .sensors import (GYRO_NAMES, Conventions, ErrorSources, GyroSpec,
-                      accel_sensitivity_rps_per_ms2, bias_rps, resolve_gyro,
+                      accel_sensitivity_rps_per_ms2, bias_rps,
                       scale_factor_error)
 from .units import RAD
 
@@ -162,7 +163,6 @@ RATE_RTOL = 1e-3
 DEFAULT_CONVENTIONS = Conventions(disturbed_axes=(0,))
 DEFAULT_OPTIONS = SimOptions(conventions=DEFAULT_CONVENTIONS)
 CORRECTED_BIAS_FRACTION = 0.01
-EXAMPLE_GYRO_JSON = "example_gyro.json"
 # Batches of random runs are split so one simulate() call holds at most this many samples.
 _MAX_BATCH_SAMPLES = 2_000_000
 # ... and with the white noise alone simulated in pieces of at most this many (_random_batch)
@@ -175,9 +175,6 @@ _GRID_PER_DECADE = 40
 _REFINE_POINTS = 65
 
 
-def example_gyro_path() -> Path:
-    """Path of the shipped, invented tactical-grade example datasheet (data/example_gyro.json)."""
-    return Path(str(resources.files(__package__).joinpath("data", EXAMPLE_GYRO_JSON)))
 
 
 def _plain(a) -> np.ndarray:

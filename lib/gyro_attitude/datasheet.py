@@ -52,6 +52,7 @@ Every bad input raises ValueError naming the field and what was expected, e.g.
 
 from __future__ import annotations
 
+import difflib
 import math
 import re
 from dataclasses import dataclass
@@ -62,11 +63,12 @@ from typing import Mapping
 import numpy as np
 import pint
 
-from .sensors import FIELD_NAMES, OPTIONAL_FIELD_NAMES, GyroSpec, read_gyro_json
+from .sensors import FIELD_NAMES, FLICKER_ADEV_FACTOR, OPTIONAL_FIELD_NAMES, GyroSpec
 
-__all__ = ["UREG", "DatasheetField", "DATASHEET_FIELDS", "NOISE_FIELDS", "parse_quantity",
-           "is_datasheet", "spec_from_datasheet", "load_datasheet", "SHIPPED_DATASHEETS",
-           "datasheet_path"]
+__all__ = ["UREG", "DatasheetField", "DATASHEET_FIELDS", "NOISE_FIELDS",
+           "BIAS_INSTABILITY_FIELDS", "PREFIXES", "SUFFIXES", "Reading", "parse_value",
+           "parse_quantity", "is_datasheet", "read_datasheet", "spec_from_datasheet",
+           "suggest_field"]
 
 
 def _registry() -> pint.UnitRegistry:
@@ -75,7 +77,7 @@ def _registry() -> pint.UnitRegistry:
     ureg = pint.UnitRegistry(None)
     for line in (
         "milli- = 1e-3 = m-",
-        "micro- = 1e-6 = u- = µ-",
+        "micro- = 1e-6 = u- = µ- = μ-",
         "kilo- = 1e3 = k-",
         "second = [time] = s = sec",
         "radian = [angle] = rad",
@@ -86,10 +88,10 @@ def _registry() -> pint.UnitRegistry:
         "arcsecond = arcminute / 60 = arcsec",
         "minute = 60 * second = min",
         "hour = 60 * minute = h = hr",
-        "hertz = 1 / second = Hz",
+        "hertz = 1 / second = Hz = hz",
         "standard_gravity = 9.80665 * meter / second ** 2 = g = g0",
         "percent = 0.01 = %",
-        "ppm = 1e-6",
+        "ppm = 1e-6 = PPM",
         "dps = degree / second",
         "dph = degree / hour",
     ):
@@ -132,6 +134,8 @@ _RATE = "[angle] / [time]"
 _ARW = "[angle] / [time] ** 0.5"
 _NOISE_REQ = "one of angle_random_walk, noise_density"
 NOISE_FIELDS = ("angle_random_walk", "noise_density")
+_BI_REQ = "optional, at most one of bias_instability, bias_instability_ieee952_B"
+BIAS_INSTABILITY_FIELDS = ("bias_instability", "bias_instability_ieee952_B")
 
 DATASHEET_FIELDS: dict[str, DatasheetField] = {
     "name": DatasheetField(None, "a non-empty name", "'tactical FOG'", "required", "name", None),
@@ -139,8 +143,9 @@ DATASHEET_FIELDS: dict[str, DatasheetField] = {
                             "deg/s"),
     "bandwidth": DatasheetField("1 / [time]", "a frequency", "440 Hz", "required",
                                 "bandwidth_Hz", "Hz"),
-    "bias": DatasheetField(_RATE, "an angular rate or a percent of span",
-                           "0.5 deg/h' or '0.1 % of span", "required", "bias_dps", "deg/s"),
+    "bias": DatasheetField(_RATE, "an angular rate, a percent of full scale or of span",
+                           "0.5 deg/h' or '0.1 % FS' or '0.1 % of span", "required", "bias_dps",
+                           "deg/s"),
     "angle_random_walk": DatasheetField(_ARW, "an angle random walk", "0.012 deg/sqrt(h)",
                                         _NOISE_REQ, "noise_density_dps_per_rtHz", "deg/s**0.5"),
     "noise_density": DatasheetField(_ARW, "a rate noise density", "0.0035 (deg/s)/sqrt(Hz)",
@@ -148,8 +153,13 @@ DATASHEET_FIELDS: dict[str, DatasheetField] = {
     "scale_factor_error": DatasheetField("dimensionless", "a fraction with its unit",
                                          "50 ppm' or '0.1 %", "required",
                                          "scale_factor_error_pct", "percent"),
-    "bias_instability": DatasheetField(_RATE, "an angular rate", "0.05 deg/h", "optional",
-                                       "bias_instability_dps", "deg/s"),
+    # the Allan-deviation minimum as ADI, Sensonor, KVH, Bosch and most vendors print it
+    "bias_instability": DatasheetField(_RATE, "an angular rate (the Allan-deviation minimum)",
+                                       "0.05 deg/h", _BI_REQ, "bias_instability_dps", "deg/s"),
+    # IEEE Std 952's flicker coefficient B, whose Allan floor is 0.664 B
+    "bias_instability_ieee952_B": DatasheetField(_RATE, "an angular rate (IEEE Std 952's B)",
+                                                 "0.075 deg/h", _BI_REQ,
+                                                 "bias_instability_dps", "deg/s"),
     "rate_random_walk": DatasheetField("[angle] / [time] ** 1.5", "a rate random walk",
                                        "0.1 (deg/h)/sqrt(h)", "optional",
                                        "rate_random_walk_dps_per_rts", "deg/s**1.5"),
@@ -166,14 +176,97 @@ DATASHEET_FIELDS: dict[str, DatasheetField] = {
 _NUMBER = re.compile(r"^\s*([+-]?(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?"
                      r"|[+-]?(?:nan|infinity|inf))\s*(.*?)\s*$", re.IGNORECASE)
 _OF_SPAN = re.compile(r"^(.*?)\s+of\s+(?:the\s+)?span$", re.IGNORECASE)
+# "0.1 % FS", "0.1 %FS", "0.1 % of FS", "0.1 % of full scale", "0.1 % F.S.": percent of the range
+_OF_FS = re.compile(r"^(.*?)\s*(?:of\s+(?:the\s+)?)?(?:F\.?S\.?|full[\s-]*scale)$", re.IGNORECASE)
+
+# What a datasheet prints before the number, and what it means here. The model takes every
+# quantity as a maximum magnitude (the sign is Conventions' *_fraction), so each is dropped and
+# reported.
+PREFIXES = {
+    "±": "plus-minus", "+/-": "plus-minus", "+-": "plus-minus",
+    "≤": "at most", "<=": "at most", "<": "below", "max.": "at most", "max": "at most",
+    "typ.": "typical", "typ": "typical", "~": "about", "≈": "about",
+}
+# ... and after the unit: "(1 sigma)", "rms", "typ" -- statistics of the same number
+SUFFIXES = {
+    "(1 sigma)": "one standard deviation", "(1σ)": "one standard deviation",
+    "1 sigma": "one standard deviation", "1σ": "one standard deviation",
+    "(1-sigma)": "one standard deviation", "1-sigma": "one standard deviation",
+    "(rms)": "root mean square", "rms": "root mean square",
+    "(typ.)": "typical", "(typ)": "typical", "typ.": "typical", "typ": "typical",
+    "typical": "typical", "(max.)": "maximum", "(max)": "maximum", "max.": "maximum",
+    "max": "maximum",
+}
+_PREFIX_ORDER = sorted(PREFIXES, key=len, reverse=True)
+_SUFFIX_ORDER = sorted(SUFFIXES, key=len, reverse=True)
+
+
+@dataclass(frozen=True)
+class Reading:
+    """One datasheet value as read.
+
+    Attributes
+    ----------
+    gyro_field : str
+        The GyroSpec field it fills ("bias_pct_range" for a bias in percent of full scale,
+        turned into bias_dps by spec_from_datasheet once the range is known).
+    value : float
+        In that field's unit.
+    prefix, suffix : str
+        What was printed before the number and after the unit ("" if nothing), dropped.
+    note : str
+        How it was read, for the record ("" when the text was a plain number and unit).
+    """
+
+    gyro_field: str
+    value: float
+    prefix: str = ""
+    suffix: str = ""
+    note: str = ""
 
 
 def _unit_expression(text: str) -> str:
-    """The unit part in UREG's syntax: sqrt(x) / √x / rtx -> (x)**0.5, ° -> deg, ^ -> **."""
-    u = text.replace("°", " deg ").replace("√", "sqrt").replace("^", "**")
+    """The unit part in UREG's syntax.
+
+    sqrt(x) / √x / rtx / rt-x / rt(x) -> (x)**0.5; ^1/2, ^(1/2), ^0.5 -> **0.5; the degree sign
+    ° and the ordinal º (pasted for it) -> deg, glued to a prefix ("m°/s" is millidegree per
+    second, not metre x degree); "/°/s" and "/deg/s" after a voltage -> per (deg/s), as
+    analogue datasheets print "10 mV/°/s".
+    """
+    u = text.replace("º", "°").replace("√", "sqrt")
+    u = re.sub(r"\s*°\s*", "deg", u)
+    u = re.sub(r"\^\s*\(?\s*1\s*/\s*2\s*\)?", "**0.5", u)
+    u = re.sub(r"\^\s*\(?\s*3\s*/\s*2\s*\)?", "**1.5", u)
+    u = u.replace("^", "**")
+    u = re.sub(r"\brt\s*\(", "sqrt(", u)
+    u = re.sub(r"\brt-", "rt", u)
     u = re.sub(r"sqrt\s*\(([^()]*)\)", r"(\1)**0.5", u)
     u = re.sub(r"(?:\bsqrt\s*|\brt)([A-Za-z]+)", r"(\1)**0.5", u)
+    # "mV/deg/s" is mV per (deg/s): a voltage over an angle over a time is never meant
+    u = re.sub(r"(V)\s*/\s*(deg|rad)\s*/\s*(s|sec)\b", r"\1/(\2/\3)", u)
     return u
+
+
+def _strip_affixes(text: str) -> tuple:
+    """(prefix, the number and unit, suffix) with the printed prefix and suffix taken off."""
+    t = text.strip()
+    prefix = ""
+    for p in _PREFIX_ORDER:
+        if t.lower().startswith(p):
+            rest = t[len(p):]
+            if p.isalpha() and rest[:1].isalpha():
+                continue                      # "maxwell" is not "max"
+            prefix, t = t[:len(p)], rest.strip()
+            break
+    suffix = ""
+    for sfx in _SUFFIX_ORDER:
+        if t.lower().endswith(sfx.lower()):
+            rest = t[:len(t) - len(sfx)]
+            if sfx[0].isalpha() and rest[-1:].isalpha():
+                continue                      # "Hz" is not "...typ"
+            suffix, t = t[len(t) - len(sfx):], rest.rstrip().rstrip(",").rstrip()
+            break
+    return prefix, t, suffix
 
 
 def _has_dimension(unit, dimension: str) -> bool:
@@ -226,21 +319,33 @@ def _parse(field: str, value) -> tuple:
     return number, unit, unit_text
 
 
-def parse_quantity(field: str, value) -> tuple[str, float]:
-    """One datasheet quantity, converted to the unit of the GyroSpec field it fills.
+def _check_quantity_field(field: str) -> DatasheetField:
+    if field not in DATASHEET_FIELDS or DATASHEET_FIELDS[field].dimension is None:
+        quantities = [k for k, f in DATASHEET_FIELDS.items() if f.dimension is not None]
+        raise ValueError(f"field: {field!r} is not a datasheet quantity{suggest_field(field)}; "
+                         f"allowed: {', '.join(quantities)}")
+    return DATASHEET_FIELDS[field]
+
+
+def parse_value(field: str, value) -> Reading:
+    """One datasheet value as printed, read into the unit of the GyroSpec field it fills.
 
     Parameters
     ----------
     field : str
         A quantity field of DATASHEET_FIELDS (not name, source or note).
     value : str
-        A number and its unit, e.g. "0.012 deg/sqrt(h)"; for bias also "0.1 % of span".
+        A number and its unit as printed, e.g. "0.012 deg/sqrt(h)", "±2000 °/s",
+        "≤0.05 °/hr typ", "10 mV/°/s", "0.1 % FS" (bias: percent of the range, the full scale),
+        "0.1 % of span" (bias: percent of the span of Conventions.span). A prefix of PREFIXES
+        and a suffix of SUFFIXES are dropped and reported in the Reading's note.
 
     Returns
     -------
-    (gyro_field, value) : (str, float)
-        E.g. ("noise_density_dps_per_rtHz", 0.0002); ("bias_pct_span", 0.1) for a bias in
-        percent of span, ("bias_dps", ...) for a bias given as a rate.
+    Reading
+        bias_instability (the Allan-deviation minimum as printed) is stored as IEEE Std 952's
+        B = minimum / FLICKER_ADEV_FACTOR, the coefficient the model takes;
+        bias_instability_ieee952_B is B itself.
 
     Raises
     ------
@@ -248,32 +353,81 @@ def parse_quantity(field: str, value) -> tuple[str, float]:
         Naming the field and what was expected: wrong dimension, no unit, unknown unit,
         negative, not finite, or not a string.
     """
-    if field not in DATASHEET_FIELDS or DATASHEET_FIELDS[field].dimension is None:
-        quantities = [k for k, f in DATASHEET_FIELDS.items() if f.dimension is not None]
-        raise ValueError(f"field: {field!r} is not a datasheet quantity; allowed: "
-                         f"{', '.join(quantities)}")
-    spec_field = DATASHEET_FIELDS[field]
-    if field == "bias" and isinstance(value, str):
-        span = _OF_SPAN.match(value.strip())
-        if span:
-            number, unit, unit_text = _parse(field, span.group(1))
-            if not unit.dimensionless or not unit_text:
-                raise ValueError(f"{_expected(field)}, got {value!r} (a percent of span is "
-                                 f"written '0.1 % of span' or '1000 ppm of span')")
-            return "bias_pct_span", float(number * unit.to("percent").magnitude)
-    number, unit, unit_text = _parse(field, value)
+    spec_field = _check_quantity_field(field)
+    prefix, core, suffix = _strip_affixes(value) if isinstance(value, str) else ("", value, "")
+    notes = []
+    if prefix:
+        notes.append(f"prefix {prefix!r} ({PREFIXES[prefix.lower()]}) dropped: the model takes "
+                     f"the magnitude, its sign is Conventions' *_fraction")
+    if suffix:
+        notes.append(f"suffix {suffix!r} ({SUFFIXES[suffix.lower()]}) dropped")
+
+    def done(gyro_field, number, extra=""):
+        if extra:
+            notes.append(extra)
+        note = ""
+        if notes:
+            note = (f"{field}: {value!r} read as {number:.6g} {_FIELD_UNITS[gyro_field]}; "
+                    + "; ".join(notes))
+        return Reading(gyro_field, float(number), prefix, suffix, note)
+
+    if field == "bias" and isinstance(core, str):
+        for pattern, gyro_field, words in ((_OF_SPAN, "bias_pct_span", "of span"),
+                                           (_OF_FS, "bias_pct_range", "FS")):
+            hit = pattern.match(core.strip())
+            if hit:
+                number, unit, unit_text = _parse(field, hit.group(1))
+                if not unit.dimensionless or not unit_text:
+                    raise ValueError(f"{_expected(field)}, got {value!r} (a percent of {words} "
+                                     f"is written '0.1 % {words}' or '1000 ppm {words}')")
+                return done(gyro_field, number * unit.to("percent").magnitude)
+    number, unit, unit_text = _parse(field, core)
     if not _has_dimension(unit, spec_field.dimension):
         hint = ""
         if field == "bias" and unit.dimensionless:
-            hint = "; a percent of span needs the words: '0.1 % of span'"
+            hint = "; a percent needs the words: '0.1 % FS' (of the range) or '0.1 % of span'"
         raise ValueError(f"{_expected(field)}, got {value!r} ({_describe(unit)}{hint})")
     if spec_field.dimension == "dimensionless" and not unit_text:
         raise ValueError(f"{_expected(field)}, got {value!r} (a bare number: give its unit, "
                          f"ppm or %, e.g. '{number:g} %' or '{number:g} ppm')")
-    return spec_field.gyro_field, float(number * unit.to(spec_field.unit).magnitude)
+    converted = number * unit.to(spec_field.unit).magnitude
+    if field == "bias_instability":
+        return done(spec_field.gyro_field, converted / FLICKER_ADEV_FACTOR,
+                    f"the Allan-deviation minimum, B = minimum / {FLICKER_ADEV_FACTOR:.4f} "
+                    f"(IEEE Std 952)")
+    return done(spec_field.gyro_field, converted)
+
+
+_FIELD_UNITS = {**{f.gyro_field: f.unit for f in DATASHEET_FIELDS.values() if f.unit},
+                "bias_pct_span": "% of span", "bias_pct_range": "% of range"}
+
+
+def parse_quantity(field: str, value) -> tuple[str, float]:
+    """One datasheet quantity as (GyroSpec field, value in its unit): parse_value, shortened.
+
+    E.g. ("noise_density_dps_per_rtHz", 0.0002); ("bias_pct_span", 0.1) for "0.1 % of span";
+    ("bias_pct_range", 0.1) for "0.1 % FS"; ("bias_dps", ...) for a bias given as a rate.
+
+    Raises
+    ------
+    ValueError
+        As parse_value.
+    """
+    r = parse_value(field, value)
+    return r.gyro_field, r.value
 
 
 _QUANTITY_FIELDS = tuple(k for k, f in DATASHEET_FIELDS.items() if f.dimension is not None)
+
+
+def suggest_field(key: str, allowed=None) -> str:
+    """" (did you mean 'bias'?)" for the closest allowed field name, or "" if none is close."""
+    names = list(DATASHEET_FIELDS if allowed is None else allowed)
+    close = difflib.get_close_matches(str(key), names, n=1, cutoff=0.6)
+    if not close:
+        low = {n.lower(): n for n in names}
+        close = [low[str(key).lower()]] if str(key).lower() in low else []
+    return f" (did you mean {close[0]!r}?)" if close else ""
 
 
 def is_datasheet(d) -> bool:
@@ -298,32 +452,39 @@ def is_datasheet(d) -> bool:
     return bool(sheet)
 
 
-def spec_from_datasheet(d: Mapping) -> GyroSpec:
-    """A GyroSpec from a datasheet mapping in printed units.
+def read_datasheet(d: Mapping) -> tuple:
+    """A GyroSpec from a datasheet mapping in printed units, and how each value was read.
 
     Parameters
     ----------
     d : mapping
         Fields of DATASHEET_FIELDS: name, range, bandwidth, bias, scale_factor_error and one of
-        angle_random_walk / noise_density are required; bias_instability, rate_random_walk,
-        accel_sensitivity and scale_factor default to 0; source and note are free text.
+        angle_random_walk / noise_density are required; at most one of bias_instability (the
+        Allan-deviation minimum as printed) and bias_instability_ieee952_B (IEEE Std 952's B);
+        bias_instability, rate_random_walk, accel_sensitivity and scale_factor default to 0;
+        source and note are free text.
 
     Returns
     -------
-    GyroSpec
-        In Table 1's units. A bias given as a rate fills bias_dps (bias_pct_span 0), a bias in
-        percent of span fills bias_pct_span.
+    spec : GyroSpec
+        In Table 1's units. A bias given as a rate or in percent of full scale ("0.1 % FS":
+        of the range) fills bias_dps (bias_pct_span 0); a bias in percent of span fills
+        bias_pct_span.
+    notes : tuple of str
+        One line per value whose text was more than a number and a unit (a prefix or a
+        suffix dropped, a bias instability converted to B), for the record.
 
     Raises
     ------
     ValueError
-        Naming the field: missing, unknown, both noise fields, or a bad value (parse_quantity).
+        Naming the field: missing, unknown (with the nearest name), both noise fields, both
+        bias-instability fields, or a bad value (parse_value).
     """
     if not isinstance(d, Mapping):
         raise ValueError(f"datasheet: must be a mapping of fields, got {type(d).__name__}")
     for key in d:
         if key not in DATASHEET_FIELDS:
-            raise ValueError(f"{key}: unknown datasheet field; allowed: "
+            raise ValueError(f"{key}: unknown datasheet field{suggest_field(key)}; allowed: "
                              f"{', '.join(DATASHEET_FIELDS)}")
     for key, f in DATASHEET_FIELDS.items():
         if f.requirement == "required" and key not in d:
@@ -334,6 +495,10 @@ def spec_from_datasheet(d: Mapping) -> GyroSpec:
                          f"angle_random_walk (e.g. '0.012 deg/sqrt(h)') and noise_density "
                          f"(e.g. '0.0035 (deg/s)/sqrt(Hz)'), got "
                          f"{'neither' if not noise else 'both'}")
+    if all(k in d for k in BIAS_INSTABILITY_FIELDS):
+        raise ValueError("bias_instability_ieee952_B: give at most one of bias_instability "
+                         "(the Allan-deviation minimum as printed) and "
+                         "bias_instability_ieee952_B (IEEE Std 952's B), got both")
     name = d["name"]
     if not isinstance(name, str) or not name.strip():
         raise ValueError(f"name: expected a non-empty string, got {name!r}")
@@ -342,51 +507,41 @@ def spec_from_datasheet(d: Mapping) -> GyroSpec:
             raise ValueError(f"{key}: expected free text (a string), got {d[key]!r}")
     values = {"name": name, "bias_pct_span": 0.0, "bias_dps": 0.0,
               "scale_factor_mV_per_dps": 0.0, "accel_sensitivity_dps_per_g": 0.0}
+    notes = []
     for key in d:
         if DATASHEET_FIELDS[key].dimension is not None:
-            gyro_field, value = parse_quantity(key, d[key])
-            values[gyro_field] = value
+            r = parse_value(key, d[key])
+            values[r.gyro_field] = r.value
+            if r.note:
+                notes.append(r.note)
     for key in ("range", "bandwidth"):
         if values[DATASHEET_FIELDS[key].gyro_field] == 0:
             raise ValueError(f"{_expected(key)}, got {d[key]!r}: must be > 0")
-    return GyroSpec(**values)
-
-
-def load_datasheet(path: str | Path) -> GyroSpec:
-    """A GyroSpec from a JSON datasheet file in printed units.
-
-    Raises
-    ------
-    ValueError
-        If the file cannot be read, is not JSON, is not in the datasheet format, or a field is
-        bad; the message names the file and the field.
-    """
-    path = Path(path)
-    d = read_gyro_json(path)
+    if "bias_pct_range" in values:
+        # percent of full scale: of the range R, whatever Conventions.span
+        values["bias_dps"] = values.pop("bias_pct_range") * 0.01 * values["range_dps"]
     try:
-        if not is_datasheet(d):
-            raise ValueError("not a datasheet in printed units (no field among "
-                             f"{', '.join(_QUANTITY_FIELDS)}); sensors.load_spec reads the "
-                             "Table 1 format")
-        return spec_from_datasheet(d)
+        spec = GyroSpec(**values)
     except ValueError as e:
-        raise ValueError(f"gyro file {str(path)!r}: {e}") from None
+        # name the datasheet's field, not the GyroSpec one it fills
+        text = str(e)
+        for key in d:
+            f = DATASHEET_FIELDS[key]
+            if f.gyro_field and text.startswith(f.gyro_field + ":"):
+                raise ValueError(f"{key}: {d[key]!r}: {text[len(f.gyro_field) + 1:].strip()}") \
+                    from None
+            if key == "bias" and text.startswith(("bias_dps:", "bias_pct_span:")):
+                raise ValueError(f"bias: {d[key]!r}: {text.split(':', 1)[1].strip()}") from None
+        raise
+    return spec, tuple(notes)
 
 
-# The example datasheets in data/gyros/, one per grade (invented but typical; see their
-# "source" fields).
-SHIPPED_DATASHEETS = ("consumer_mems", "tactical_fog", "navigation_rlg")
-
-
-def datasheet_path(name: str) -> Path:
-    """Path of a shipped example datasheet, data/gyros/<name>.json.
+def spec_from_datasheet(d: Mapping) -> GyroSpec:
+    """A GyroSpec from a datasheet mapping in printed units (read_datasheet without the notes).
 
     Raises
     ------
     ValueError
-        If ``name`` is not one of SHIPPED_DATASHEETS.
+        As read_datasheet.
     """
-    if name not in SHIPPED_DATASHEETS:
-        raise ValueError(f"name: unknown shipped datasheet {name!r}; allowed: "
-                         f"{', '.join(SHIPPED_DATASHEETS)}")
-    return Path(str(resources.files(__package__).joinpath("data", "gyros", f"{name}.json")))
+    return read_datasheet(d)[0]

@@ -38,7 +38,8 @@ import numpy as np
 
 from . import attitude
 from ._validate import check_count, check_positive
-from .sensors import Conventions, ErrorSources, GyroSpec, measure, resolve_gyro
+from .gyros import resolve_gyro
+from .sensors import Conventions, ErrorSources, GyroSpec, measure
 from .units import DEG, RAD
 
 # 1 kHz: twice the widest bandwidth in Table 1 (laser, 500 Hz), so every gyro's band is

@@ -39,9 +39,12 @@ GyroSpec
 FIELD_NAMES, OPTIONAL_FIELD_NAMES
     Table 1's columns, and the optional fields beyond them (absolute bias, bias instability,
     rate random walk; default 0).
-TABLE1_CSV, GYRO_NAMES, load_table1, get_gyro, spec_from_dict, load_spec, resolve_gyro
-    Table 1 shipped as data; built-in gyros by name; a custom gyro (paper Fig. 2) from a dict or
-    a JSON file with the same fields, or from a datasheet in printed units (see datasheet.py).
+TABLE1_CSV, GYRO_NAMES, load_table1, get_gyro, spec_from_dict
+    Table 1 shipped as data; built-in gyros by name; a custom gyro (paper Fig. 2) from a dict
+    with the same fields. Files, shipped datasheets and printed units: gyros.py (load_spec,
+    resolve_gyro; still importable from here, forwarded).
+MAX_RANGE_DPS
+    The largest measurement range accepted (implausible values are refused, by field).
 ErrorSources
     Which error terms are switched on (the paper isolates them one at a time).
 Conventions
@@ -63,11 +66,9 @@ from __future__ import annotations
 import csv
 import dataclasses
 import functools
-import json
 import math
 from dataclasses import dataclass
 from importlib import resources
-from pathlib import Path
 from typing import Mapping
 
 import numpy as np
@@ -95,6 +96,9 @@ _OPTIONAL_FIELDS = (
     ("rate_random_walk", "dps_per_rts", "rate random walk K, (deg/s)/sqrt(s)"),
 )
 OPTIONAL_FIELD_NAMES = tuple(f"{base}_{unit}" for base, unit, _ in _OPTIONAL_FIELDS)
+# The largest range accepted, deg/s: about twice the largest a gyro datasheet prints (tens of
+# thousands of deg/s for spin-rate sensors); a larger value is a unit slip.
+MAX_RANGE_DPS = 1e5
 # sqrt(2 ln 2 / pi): the ADEV floor of flicker rate noise per unit of B_f (IEEE Std 952, Annex C)
 FLICKER_ADEV_FACTOR = math.sqrt(2.0 * math.log(2.0) / math.pi)
 
@@ -140,13 +144,17 @@ class GyroSpec:
         percent of span; added to the percent-of-span bias. At most one of bias_pct_span and
         bias_dps may be non-zero. Default 0.
     bias_instability_dps : float, optional
-        Bias instability B_f of IEEE Std 952 (flicker rate noise), deg/s: its Allan deviation
-        floor is FLICKER_ADEV_FACTOR * B_f ~= 0.664 B_f. Default 0 (off).
+        IEEE Std 952's bias-instability coefficient B_f (flicker rate noise), deg/s: its Allan
+        deviation floor is FLICKER_ADEV_FACTOR * B_f ~= 0.664 B_f. Not the number most vendors
+        print (the floor itself): a datasheet's "bias_instability" is divided by 0.664 on the
+        way in (datasheet.py). Default 0 (off).
     rate_random_walk_dps_per_rts : float, optional
         Rate random walk coefficient K, (deg/s)/sqrt(s): ADEV K sqrt(tau / 3). Default 0 (off).
 
     All values must be finite and >= 0; range_dps and bandwidth_Hz > 0. scale_factor_mV_per_dps
-    may be 0 for "not stated" (a digital-output gyro): Eq. 1 uses only dK/K.
+    may be 0 for "not stated" (a digital-output gyro): Eq. 1 uses only dK/K. Implausible
+    values are refused, naming the field: a range above MAX_RANGE_DPS; a bias (or bias
+    instability) at or above the range; white noise whose 3 sigma over the bandwidth reaches it.
     """
 
     name: str
@@ -179,6 +187,31 @@ class GyroSpec:
             raise ValueError(f"bias_dps: give the bias either in percent of span (bias_pct_span"
                              f" = {self.bias_pct_span!r}) or as a rate (bias_dps = "
                              f"{self.bias_dps!r}), not both")
+        self._check_plausible()
+
+    def _check_plausible(self) -> None:
+        """ValueError, naming the field, for a value no gyro has: the output saturated at rest."""
+        r = self.range_dps
+        if r > MAX_RANGE_DPS:
+            raise ValueError(f"range_dps: {r!r} deg/s is above {MAX_RANGE_DPS:g} deg/s, more "
+                             "than any gyro datasheet prints (a unit slip?)")
+        if self.bias_dps >= r:
+            raise ValueError(f"bias_dps: {self.bias_dps!r} deg/s is at or above the range "
+                             f"+-{r:g} deg/s: the output would be saturated at rest")
+        if self.bias_pct_span >= 50.0:
+            raise ValueError(f"bias_pct_span: {self.bias_pct_span!r} % of span is at or above "
+                             "the range (50 % of the span 2 x range): the output would be "
+                             "saturated at rest")
+        if self.bias_instability_dps >= r:
+            raise ValueError(f"bias_instability_dps: {self.bias_instability_dps!r} deg/s is at "
+                             f"or above the range +-{r:g} deg/s")
+        white = 3.0 * self.noise_density_dps_per_rtHz * math.sqrt(self.bandwidth_Hz)
+        if white >= r:
+            raise ValueError(f"noise_density_dps_per_rtHz: {self.noise_density_dps_per_rtHz!r}"
+                             f" (deg/s)/sqrt(Hz): three standard deviations of the white noise "
+                             f"over the {self.bandwidth_Hz:g} Hz bandwidth, {white:.3g} deg/s, "
+                             f"reach the range +-{r:g} deg/s: the output would saturate on "
+                             "noise")
 
     def as_dict(self) -> dict:
         """The spec as a plain dict with the same field names."""
@@ -214,6 +247,19 @@ class ErrorSources:
             if n not in cls.NAMES:
                 raise ValueError(f"sources: unknown error source {n!r}; allowed: {cls.NAMES}")
         return cls(**{n: (n in names) for n in cls.NAMES})
+
+    @classmethod
+    def deterministic(cls, bias: bool = True, accel: bool = True,
+                      scale_factor: bool = True) -> "ErrorSources":
+        """The deterministic sources of Eq. 1 (those named True) and no random term at all.
+
+        Noise, rate random walk and bias instability are off, whatever the gyro:
+        ``ErrorSources.deterministic(bias=s.bias, accel=s.accel, scale_factor=s.scale_factor)``
+        is the noise-free twin of ``s``.
+        """
+        return cls(bias=bool(bias), accel=bool(accel), noise=False,
+                   scale_factor=bool(scale_factor), rate_random_walk=False,
+                   bias_instability=False)
 
     @classmethod
     def none(cls) -> "ErrorSources":
@@ -326,8 +372,12 @@ def _field_error(key: str) -> str:
             good = units[base][0]
             return (f"{key}: wrong unit for {base!r}; give it as '{good}' "
                     f"({descriptions[good]})")
-    return (f"{key}: unknown field; allowed: name, {', '.join(FIELD_NAMES)} and optionally "
-            f"{', '.join(OPTIONAL_FIELD_NAMES)}")
+    import difflib
+    close = difflib.get_close_matches(key, ("name",) + FIELD_NAMES + OPTIONAL_FIELD_NAMES, n=1,
+                                      cutoff=0.6)
+    hint = f" (did you mean {close[0]!r}?)" if close else ""
+    return (f"{key}: unknown field{hint}; allowed: name, {', '.join(FIELD_NAMES)} and "
+            f"optionally {', '.join(OPTIONAL_FIELD_NAMES)}")
 
 
 def spec_from_dict(d: Mapping) -> GyroSpec:
@@ -361,11 +411,6 @@ def spec_from_dict(d: Mapping) -> GyroSpec:
                        if k in d})
 
 
-def _is_datasheet(d) -> bool:
-    from .datasheet import is_datasheet  # lazy: pint is imported only for datasheets
-    return is_datasheet(d)
-
-
 def load_table1() -> dict[str, GyroSpec]:
     """The paper's Table 1, from the package's data/table1.csv, keyed by gyro name."""
     text = resources.files(__package__).joinpath("data", TABLE1_CSV).read_text()
@@ -385,86 +430,16 @@ def get_gyro(name: str) -> GyroSpec:
     raise ValueError(f"gyro: unknown gyro {name!r}; allowed: {', '.join(table)}")
 
 
-def read_gyro_json(path: str | Path):
-    """The parsed content of a gyro JSON file (either format), or ValueError naming the file."""
-    path = Path(path)
-    try:
-        text = path.read_text()
-    except OSError as e:
-        raise ValueError(f"gyro file {str(path)!r}: cannot be read ({e.strerror})") from None
-    try:
-        return json.loads(text)
-    except json.JSONDecodeError as e:
-        raise ValueError(f"gyro file {str(path)!r}: not valid JSON ({e.msg}, line {e.lineno})") \
-            from None
+# Moved to gyros.py (which alone imports both this module and datasheet.py); forwarded here,
+# imported only when called, for the modules that still import them from sensors.
+_MOVED_TO_GYROS = ("read_gyro_json", "load_spec", "resolve_gyro")
 
 
-def load_spec(path: str | Path) -> GyroSpec:
-    """A custom gyro from a JSON file, in either format.
-
-    The Table 1 format (numbers under unit-suffixed names, "range_dps": 490; the name defaults
-    to the file stem) or the datasheet format (strings in printed units, "range": "490 deg/s";
-    see datasheet.py). The format is told by the field names (datasheet.is_datasheet).
-
-    Raises
-    ------
-    ValueError
-        If the file is missing, is not JSON, or a field is missing, unknown or invalid; the
-        message names the file.
-    """
-    path = Path(path)
-    d = read_gyro_json(path)
-    try:
-        if _is_datasheet(d):
-            from .datasheet import spec_from_datasheet
-            return spec_from_datasheet(d)
-        if isinstance(d, dict) and "name" not in d:
-            d = {"name": path.stem, **d}
-        return spec_from_dict(d)
-    except ValueError as e:
-        raise ValueError(f"gyro file {str(path)!r}: {e}") from None
-
-
-def resolve_gyro(gyro: "str | GyroSpec | Mapping") -> GyroSpec:
-    """A GyroSpec from any of the ways a gyro is named.
-
-    Parameters
-    ----------
-    gyro : str, GyroSpec, mapping or path
-        A Table 1 name ("MEMS", "FOG", "laser", case-insensitive), the stem of a shipped
-        datasheet in data/gyros/ ("consumer_mems", "tactical_fog", "navigation_rlg"), a mapping
-        of fields in either format, a path ending in .json (either format), or a GyroSpec.
-
-    Raises
-    ------
-    ValueError
-        For an unknown name (listing the allowed ones) or a bad file or mapping.
-    """
-    if isinstance(gyro, GyroSpec):
-        return gyro
-    if isinstance(gyro, Mapping):
-        if _is_datasheet(gyro):
-            from .datasheet import spec_from_datasheet
-            return spec_from_datasheet(gyro)
-        return spec_from_dict(gyro)
-    if isinstance(gyro, (str, Path)) and str(gyro).endswith(".json"):
-        return load_spec(gyro)
-    try:
-        return get_gyro(gyro)
-    except ValueError:
-        shipped = _shipped_datasheets()
-        if isinstance(gyro, str) and gyro in shipped:
-            return load_spec(shipped[gyro])
-        raise ValueError(f"gyro: unknown gyro {gyro!r}; allowed: {', '.join(GYRO_NAMES)} "
-                         f"(Table 1), {', '.join(_shipped_datasheets())} (shipped datasheets),"
-                         f" a GyroSpec, a mapping of fields or a .json path") from None
-
-
-def _shipped_datasheets() -> dict:
-    """name -> path of the example datasheets in data/gyros/ (file stem -> file)."""
-    folder = resources.files(__package__).joinpath("data", "gyros")
-    return {Path(f.name).stem: str(f) for f in sorted(folder.iterdir(), key=lambda f: f.name)
-            if f.name.endswith(".json")} if folder.is_dir() else {}
+def __getattr__(name: str):
+    if name in _MOVED_TO_GYROS:
+        from . import gyros
+        return getattr(gyros, name)
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 
 # --------------------------------------------------------------------------- parameters in SI
@@ -726,8 +701,7 @@ def _flicker(gen: np.random.Generator, corr_times_s: np.ndarray, sigmas_rps: np.
 __all__ = [
     "GyroSpec", "ErrorSources", "Conventions", "FIELD_NAMES", "OPTIONAL_FIELD_NAMES",
     "GYRO_NAMES", "TABLE1_CSV", "NOISE_CONVENTIONS", "SPAN_CONVENTIONS", "FLICKER_ADEV_FACTOR",
-    "load_table1", "get_gyro", "spec_from_dict", "read_gyro_json", "load_spec", "resolve_gyro",
-    "span_dps",
+    "MAX_RANGE_DPS", "load_table1", "get_gyro", "spec_from_dict", "span_dps",
     "bias_rps", "scale_factor_error", "accel_sensitivity_rps_per_ms2", "noise_sigma_rps",
     "rate_random_walk_rps_per_rts", "bias_instability_rps", "gauss_markov_avar",
     "flicker_gm_terms", "flicker_adev_ripple", "measure",

@@ -1,0 +1,187 @@
+"""The gyros a study can name: Table 1, the shipped example datasheets, and files in either format.
+
+A gyro is named in one of four ways, all resolved here into the GyroSpec of sensors.py: a Table 1
+name ("MEMS", "FOG", "laser"; sensors.get_gyro), the stem of a datasheet shipped in
+data/gyros/ ("tactical_fog"), a mapping of fields, or a JSON file. A file or mapping is in the
+Table 1 format (numbers under unit-suffixed names, sensors.spec_from_dict) or in printed units
+(datasheet.py), told apart by its field names (datasheet.is_datasheet). This module is the only
+one that imports both sensors.py and datasheet.py.
+
+API
+---
+read_gyro_json
+    The parsed content of a gyro JSON file, or ValueError naming the file.
+load_spec, load_datasheet
+    A GyroSpec from a JSON file in either format (load_datasheet: printed units only).
+read_gyro
+    A GyroSpec and the notes on how a datasheet's values were read (prefixes, suffixes, the
+    bias instability's conversion), from any way a gyro is named.
+resolve_gyro
+    A GyroSpec from any way a gyro is named.
+SHIPPED_DATASHEETS, datasheet_path, shipped_datasheets
+    The example datasheets in data/gyros/ and their paths.
+EXAMPLE_GYRO_JSON, example_gyro_path
+    The invented tactical-grade example in Table 1's format (data/example_gyro.json).
+"""
+
+from __future__ import annotations
+
+import json
+from importlib import resources
+from pathlib import Path
+from typing import Mapping
+
+from .sensors import GYRO_NAMES, GyroSpec, get_gyro, spec_from_dict
+
+__all__ = ["read_gyro_json", "load_spec", "load_datasheet", "read_gyro", "resolve_gyro",
+           "SHIPPED_DATASHEETS", "datasheet_path", "shipped_datasheets", "EXAMPLE_GYRO_JSON",
+           "example_gyro_path"]
+
+# The example datasheets in data/gyros/, one per grade (invented but typical; see their
+# "source" fields).
+SHIPPED_DATASHEETS = ("consumer_mems", "tactical_fog", "navigation_rlg")
+EXAMPLE_GYRO_JSON = "example_gyro.json"
+
+
+def _data(*parts: str) -> Path:
+    return Path(str(resources.files(__package__).joinpath("data", *parts)))
+
+
+def datasheet_path(name: str) -> Path:
+    """Path of a shipped example datasheet, data/gyros/<name>.json.
+
+    Raises
+    ------
+    ValueError
+        If ``name`` is not one of SHIPPED_DATASHEETS.
+    """
+    if name not in SHIPPED_DATASHEETS:
+        raise ValueError(f"name: unknown shipped datasheet {name!r}; allowed: "
+                         f"{', '.join(SHIPPED_DATASHEETS)}")
+    return _data("gyros", f"{name}.json")
+
+
+def shipped_datasheets() -> dict:
+    """name -> path of the example datasheets in data/gyros/ (file stem -> file)."""
+    return {n: str(datasheet_path(n)) for n in SHIPPED_DATASHEETS}
+
+
+def example_gyro_path() -> Path:
+    """Path of the shipped, invented tactical-grade example in Table 1's format."""
+    return _data(EXAMPLE_GYRO_JSON)
+
+
+def read_gyro_json(path: str | Path):
+    """The parsed content of a gyro JSON file (either format), or ValueError naming the file."""
+    path = Path(path)
+    try:
+        text = path.read_text()
+    except OSError as e:
+        raise ValueError(f"gyro file {str(path)!r}: cannot be read ({e.strerror})") from None
+    try:
+        return json.loads(text)
+    except json.JSONDecodeError as e:
+        raise ValueError(f"gyro file {str(path)!r}: not valid JSON ({e.msg}, line {e.lineno})") \
+            from None
+
+
+def _datasheet():
+    from . import datasheet  # lazy: pint is imported only for datasheets in printed units
+    return datasheet
+
+
+def _from_mapping(d, stem: str | None = None) -> tuple:
+    datasheet = _datasheet()
+    if datasheet.is_datasheet(d):
+        return datasheet.read_datasheet(d)
+    if isinstance(d, Mapping) and "name" not in d and stem is not None:
+        d = {"name": stem, **d}
+    return spec_from_dict(d), ()
+
+
+def _read_file(path: str | Path) -> tuple:
+    path = Path(path)
+    d = read_gyro_json(path)
+    try:
+        return _from_mapping(d, path.stem)
+    except ValueError as e:
+        raise ValueError(f"gyro file {str(path)!r}: {e}") from None
+
+
+def load_spec(path: str | Path) -> GyroSpec:
+    """A custom gyro from a JSON file, in either format.
+
+    The Table 1 format (numbers under unit-suffixed names, "range_dps": 490; the name defaults
+    to the file stem) or the datasheet format (strings in printed units, "range": "490 deg/s";
+    see datasheet.py). The format is told by the field names (datasheet.is_datasheet).
+
+    Raises
+    ------
+    ValueError
+        If the file is missing, is not JSON, or a field is missing, unknown or invalid; the
+        message names the file and the field.
+    """
+    return _read_file(path)[0]
+
+
+def load_datasheet(path: str | Path) -> GyroSpec:
+    """A GyroSpec from a JSON datasheet file in printed units.
+
+    Raises
+    ------
+    ValueError
+        If the file cannot be read, is not JSON, is not in the datasheet format, or a field is
+        bad; the message names the file and the field.
+    """
+    path = Path(path)
+    d = read_gyro_json(path)
+    datasheet = _datasheet()
+    try:
+        if not datasheet.is_datasheet(d):
+            raise ValueError("not a datasheet in printed units (no field among "
+                             f"{', '.join(datasheet.DATASHEET_FIELDS)}); load_spec reads the "
+                             "Table 1 format")
+        return datasheet.spec_from_datasheet(d)
+    except ValueError as e:
+        raise ValueError(f"gyro file {str(path)!r}: {e}") from None
+
+
+def read_gyro(gyro: "str | GyroSpec | Mapping") -> tuple:
+    """(GyroSpec, notes) from any of the ways a gyro is named (resolve_gyro's arguments).
+
+    notes : tuple of str, how a datasheet's values were read (datasheet.read_datasheet); empty
+    for a Table 1 gyro, a Table 1-format file or a GyroSpec.
+    """
+    if isinstance(gyro, GyroSpec):
+        return gyro, ()
+    if isinstance(gyro, Mapping):
+        return _from_mapping(gyro)
+    if isinstance(gyro, (str, Path)) and str(gyro).endswith(".json"):
+        return _read_file(gyro)
+    try:
+        return get_gyro(gyro), ()
+    except ValueError:
+        if isinstance(gyro, str) and gyro in SHIPPED_DATASHEETS:
+            return _read_file(datasheet_path(gyro))
+        raise ValueError(f"gyro: unknown gyro {gyro!r}; allowed: {', '.join(GYRO_NAMES)} "
+                         f"(Table 1), {', '.join(SHIPPED_DATASHEETS)} (shipped datasheets),"
+                         f" a GyroSpec, a mapping of fields or a .json path") from None
+
+
+def resolve_gyro(gyro: "str | GyroSpec | Mapping") -> GyroSpec:
+    """A GyroSpec from any of the ways a gyro is named.
+
+    Parameters
+    ----------
+    gyro : str, GyroSpec, mapping or path
+        A Table 1 name ("MEMS", "FOG", "laser", case-insensitive), the stem of a shipped
+        datasheet in data/gyros/ ("consumer_mems", "tactical_fog", "navigation_rlg"), a mapping
+        of fields in either format, a path ending in .json (either format), or a GyroSpec.
+
+    Raises
+    ------
+    ValueError
+        For an unknown name (listing the allowed ones) or a bad file or mapping (naming the
+        file and the field).
+    """
+    return read_gyro(gyro)[0]
