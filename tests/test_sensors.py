@@ -627,3 +627,48 @@ def test_flicker_model_adev_is_flat_within_its_ripple():
     # a zero coefficient: zero sigmas, and the same ripple for any range
     assert np.all(sensors.flicker_gm_terms(get_gyro("FOG"))[1] == 0)
     assert sensors.flicker_adev_ripple(Conventions(flicker_tau_range_s=(0.01, 0.1))) < 0.02
+
+
+def test_deterministic_sources_have_no_random_term():
+    d = ErrorSources.deterministic()
+    assert (d.bias, d.accel, d.scale_factor) == (True, True, True)
+    assert not (d.noise or d.rate_random_walk or d.bias_instability)
+    s = ErrorSources.only("bias", "noise", "bias_instability")
+    twin = ErrorSources.deterministic(bias=s.bias, accel=s.accel, scale_factor=s.scale_factor)
+    assert twin == ErrorSources.only("bias")
+    # for the Table 1 gyros (no rate random walk, no bias instability) the old form is the same
+    # model: the same output, bit for bit
+    rate = np.full((1, 50, 3), 0.1)
+    for name in sensors.GYRO_NAMES:
+        spec = sensors.get_gyro(name)
+        old = measure(spec, rate, 9.8, 100.0, ErrorSources(bias=True, accel=True, noise=False,
+                                                           scale_factor=True))
+        new = measure(spec, rate, 9.8, 100.0, ErrorSources.deterministic())
+        assert np.array_equal(old, new)
+    # and for a gyro with those terms, the old form still draws them; the new one does not
+    fog = dataclasses.replace(sensors.get_gyro("FOG"), bias_instability_dps=1e-3)
+    with pytest.raises(ValueError, match="rng"):
+        measure(fog, rate, 9.8, 100.0, ErrorSources(noise=False))
+    measure(fog, rate, 9.8, 100.0, ErrorSources.deterministic())
+
+
+@pytest.mark.parametrize("changes, message", [
+    (dict(range_dps=1e12), "range_dps: .* more than any gyro"),
+    (dict(bias_pct_span=0.0, bias_dps=200.0), "bias_dps: 200.0 deg/s is at or above the range"),
+    (dict(bias_pct_span=50.0), "bias_pct_span: 50.0 % of span is at or above the range"),
+    (dict(bias_instability_dps=150.0), "bias_instability_dps: .* at or above the range"),
+    (dict(noise_density_dps_per_rtHz=5.0), "noise_density_dps_per_rtHz: .* saturate on noise"),
+])
+def test_implausible_values_are_refused_by_field(changes, message):
+    with pytest.raises(ValueError, match=message):
+        dataclasses.replace(sensors.get_gyro("FOG"), **changes)
+    # just inside the limits they are accepted (FOG: range 150 deg/s, bandwidth 100 Hz)
+    dataclasses.replace(sensors.get_gyro("FOG"), bias_pct_span=49.9, noise_density_dps_per_rtHz=4.9)
+
+
+def test_table1_format_typo_suggests_the_field():
+    d = {**sensors.get_gyro("FOG").as_dict()}
+    d["bandwith_Hz"] = d.pop("bandwidth_Hz")
+    with pytest.raises(ValueError, match="bandwith_Hz: unknown field \\(did you mean "
+                                         "'bandwidth_Hz'\\?\\)"):
+        sensors.spec_from_dict(d)
