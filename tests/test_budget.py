@@ -120,7 +120,10 @@ def test_new_sources_in_the_budget(tactical):
                                * np.sqrt(1 + 0.5 / n ** 2), rtol=1e-12)
     np.testing.assert_allclose(b.closed_form["bias_instability"],
                                closed_form.bias_instability_angle_std_deg(
-                                   spec, t, FS, OPTS.conventions), rtol=1e-15)
+                                   spec, t, FS, b.conventions), rtol=1e-15)
+    # with the flicker span the run needs: the conventions' (1, 1000) s extended to one day
+    assert OPTS.conventions.flicker_tau_range_s == (1.0, 1000.0)
+    assert b.conventions.flicker_tau_range_s == (1.0, 1e5)
     # independent terms: the random part is their root sum of squares, times (1 + k) in the total
     rss = np.sqrt(sum(b.closed_form[s] ** 2 for s in budget.RANDOM_SOURCES))
     np.testing.assert_allclose(b.closed_form["random"], rss, rtol=1e-15)
@@ -141,7 +144,7 @@ def test_crossing_time_accounts_for_the_new_sources(tactical):
     assert np.all(tactical.time_to_s < t_plain)
     # and the crossing solves the combined envelope: total(t) = threshold
     for thr, t in zip(tactical.thresholds_deg, tactical.time_to_s):
-        e = budget.closed_form_errors(spec, 10.0, 10.0, [t], OPTS)
+        e = budget.closed_form_errors(spec, 10.0, 10.0, [t], tactical.options)
         assert budget.combine(e)[0] == pytest.approx(thr, rel=1e-12)
         e_before = budget.closed_form_errors(spec, 10.0, 10.0, [t * (1 - 1e-6)], OPTS)
         assert budget.combine(e_before)[0] < thr
@@ -532,3 +535,26 @@ def test_bias_instability_closed_form_is_exactly_zero_without_one():
     np.testing.assert_array_equal(e["bias_instability"], closed_form.bias_instability_angle_std_deg(
         spec, t, OPTS.fs_hz, OPTS.conventions) + 0.0)
     assert np.all(e["bias_instability"][1:] > 0)
+
+
+# --------------------------------------------------------------------------- flicker span
+
+def test_bias_instability_stays_flicker_noise_up_to_the_largest_threshold():
+    # a navigation RLG at rest with its bias removed: the bias instability dominates for days
+    opts = budget.DEFAULT_OPTIONS.replace(bias_fraction=0.0)
+    span = budget.flicker_span_s("navigation_rlg", 0.0, 10.0, [0.1, 1.0], options=opts)
+    run = budget.run_options("navigation_rlg", 0.0, 10.0, [0.1, 1.0], options=opts)
+    assert run.conventions.flicker_tau_range_s == (1.0, span)
+    t1 = budget.crossing_time_s("navigation_rlg", 0.0, 10.0, 1.0, options=run)[0]
+    assert budget.ONE_DAY_S < t1 <= span
+    # the smallest decade that holds the crossing: one decade less would not
+    shorter = opts.replace(flicker_tau_range_s=(1.0, span / 10))
+    assert budget.crossing_time_s("navigation_rlg", 0.0, 10.0, 1.0, options=shorter)[0] > span / 10
+    # the Allan deviation is flat to the stated ripple over the whole span
+    assert sensors.flicker_adev_ripple(run.conventions) < 0.0128
+    # with the span fixed at 1000 s the bias instability would act like white noise beyond it
+    # and the time to 1 deg would be far longer
+    fixed = budget.crossing_time_s("navigation_rlg", 0.0, 10.0, 1.0, options=opts)[0]
+    assert fixed > 10 * t1
+    # a gyro without bias instability keeps the conventions as they are
+    assert budget.run_options("FOG", 0.0, 10.0, options=opts) == opts

@@ -363,3 +363,54 @@ def test_adev_of_the_new_terms():
 def test_new_closed_forms_bad_input(call, match):
     with pytest.raises(ValueError, match=match):
         call()
+
+
+# --------------------------------------------------------------------------- flicker noise
+
+def _flicker_band_var_rad2(b_rps, t_s, f_lo_hz, f_hi_hz):
+    """Angle variance of flicker rate noise integrated over t, band-limited (independent form).
+
+    One-sided rate PSD S(f) = h / f for f_lo <= f <= f_hi, with h = B^2 / pi: flicker
+    frequency noise has Allan variance 2 ln 2 h (Barnes et al., NBS TN 394, 1971), and IEEE
+    Std 952 puts the floor at (2 ln 2 / pi) B^2. The angle after t is the integral of the rate,
+    whose transfer function has |H|^2 = sin^2(pi f t) / (pi f)^2, so
+        var = h t^2 int sin^2(x) / x^3 dx over [pi f_lo t, pi f_hi t],
+    with the antiderivative F(x) = Ci(2x) - sin^2(x) / (2 x^2) - sin(2x) / (2x).
+    """
+    from scipy.special import sici
+
+    def big_f(x):
+        return sici(2 * x)[1] - np.sin(x) ** 2 / (2 * x ** 2) - np.sin(2 * x) / (2 * x)
+
+    t = np.asarray(t_s, dtype=float)
+    h = b_rps ** 2 / np.pi
+    return h * t * t * (big_f(np.pi * f_hi_hz * t) - big_f(np.pi * f_lo_hz * t))
+
+
+def test_flicker_reference_is_the_integral_it_claims():
+    # the antiderivative against a direct quadrature of the same integral
+    from scipy.integrate import quad
+    b, t, lo, hi = 1e-6, 1e3, 1e-6, 10.0
+    direct = quad(lambda f: b * b / np.pi / f * np.sin(np.pi * f * t) ** 2 / (np.pi * f) ** 2,
+                  lo, hi, limit=2000, points=np.geomspace(lo, hi, 50)[1:-1])[0]
+    assert_allclose(_flicker_band_var_rad2(b, t, lo, hi), direct, rtol=1e-5)  # quad's accuracy
+
+
+@pytest.mark.parametrize("tau_max_s", [1e3, 1e5, 1e7, 1e9])
+def test_bias_instability_angle_is_integrated_flicker_noise(tau_max_s):
+    # The Gauss-Markov sum against flicker noise with a low cutoff f_lo: f_lo is fitted at one
+    # horizon (tau_max / 1000) and then predicts the angle at the others, up to tau_max, where
+    # a white-noise-like model would fall short by a factor ~ sqrt(t1 / t).
+    spec = dataclasses.replace(sensors.get_gyro("laser"), bias_instability_dps=1e-6)
+    b = spec.bias_instability_dps * np.pi / 180
+    conv = Conventions(flicker_tau_range_s=(1.0, tau_max_s))
+    t = tau_max_s * np.array([1e-3, 1e-2, 1e-1, 1.0])
+    var = (closed_form.bias_instability_angle_std_deg(spec, t, None, conv) * np.pi / 180) ** 2
+    from scipy.optimize import brentq
+    ln_lo = brentq(lambda x: _flicker_band_var_rad2(b, t[0], 10.0 ** x, 1e6) - var[0], -15, 0)
+    predicted = _flicker_band_var_rad2(b, t, 10.0 ** ln_lo, 1e6)
+    # the sum's ADEV is within 1.3 % of flat (flicker_adev_ripple); its variance within ~3 %
+    assert_allclose(var, predicted, rtol=0.03)
+    # and the growth of var / t^2 per e-fold of time is h = B^2 / pi, with no cutoff at all
+    slope = -np.diff(var / t ** 2) / np.diff(np.log(t))
+    assert_allclose(slope[:-1], b * b / np.pi, rtol=0.03)

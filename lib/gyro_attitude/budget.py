@@ -134,7 +134,8 @@ __all__ = [
     "DEFAULT_OPTIONS", "CORRECTED_BIAS_FRACTION", "EXAMPLE_GYRO_JSON", "example_gyro_path",
     "parse_gyros", "output_name", "OutputPaths", "output_paths", "horizon_label",
     "threshold_label", "closed_form_errors",
-    "combine", "shares", "drift_dps", "arw_deg_per_rts", "crossing_time_s",
+    "combine", "shares", "drift_dps", "arw_deg_per_rts", "crossing_time_s", "ONE_DAY_S",
+    "FLICKER_SPAN_MAX_S", "flicker_span_s", "run_options",
     "noise_rate_independent", "Budget", "error_budget", "SummaryRow", "summary_table",
     "Comparison", "compare",
 ]
@@ -163,6 +164,9 @@ RATE_RTOL = 1e-3
 DEFAULT_CONVENTIONS = Conventions(disturbed_axes=(0,))
 DEFAULT_OPTIONS = SimOptions(conventions=DEFAULT_CONVENTIONS)
 CORRECTED_BIAS_FRACTION = 0.01
+ONE_DAY_S = 86400.0
+# the bias instability's flicker span is extended up to here at most (about 32 years)
+FLICKER_SPAN_MAX_S = 1e9
 # Batches of random runs are split so one simulate() call holds at most this many samples.
 _MAX_BATCH_SAMPLES = 2_000_000
 # ... and with the white noise alone simulated in pieces of at most this many (_random_batch)
@@ -462,6 +466,62 @@ def arw_deg_per_rts(gyro, options: SimOptions = DEFAULT_OPTIONS,
     return float(closed_form.noise_angle_std_deg(resolve_gyro(gyro), 1.0, options.fs_hz,
                                                  options.conventions,
                                                  scale_factor=scale_factor))
+
+
+def _decade_up(t: float) -> float:
+    """The smallest power of ten >= t (to a relative 1e-9, so 1000 stays 1000)."""
+    return 10.0 ** math.ceil(math.log10(t) - 1e-9)
+
+
+def flicker_span_s(gyro, rate_dps: float, accel_ms2: float,
+                   thresholds_deg=THRESHOLDS_DEG, rule: str = "linear", n_sigma: float = 1.0,
+                   options: SimOptions = DEFAULT_OPTIONS,
+                   horizons_s=HORIZONS_S) -> float:
+    """The longest averaging time over which the bias instability stays flicker noise, s.
+
+    The Gauss-Markov sum that models the bias instability (sensors.flicker_gm_terms) has a flat
+    Allan deviation only over Conventions.flicker_tau_range_s; beyond its upper end it acts like
+    white rate noise and its angle grows like sqrt(t) instead of about t. A budget reports
+    horizons up to the time to its largest threshold, so the span follows the run: the decade at
+    or above the longest of the last horizon, ONE_DAY_S and the time at which the total reaches
+    the largest threshold with that span, found by extending the span decade by decade until the
+    crossing lies inside it (a longer span only adds low-frequency wander, so the crossing comes
+    no later). FLICKER_SPAN_MAX_S at most; the lower end stays the conventions' tau_min.
+
+    Returns
+    -------
+    float
+        tau_max, s; the conventions' own for a gyro without bias instability.
+    """
+    spec = resolve_gyro(gyro)
+    options = check_options(options)
+    lo, hi_conv = options.conventions.flicker_tau_range_s
+    if not spec.bias_instability_dps:
+        return hi_conv
+    hs = _times(horizons_s, "horizons_s")
+    thr = np.atleast_1d(np.asarray(thresholds_deg, dtype=float))
+    hi = min(_decade_up(max(float(hs.max()), ONE_DAY_S, 10.0 * lo)), FLICKER_SPAN_MAX_S)
+    while True:
+        opts = options.replace(flicker_tau_range_s=(lo, hi))
+        t = float(crossing_time_s(spec, rate_dps, accel_ms2, [float(thr.max())], rule, n_sigma,
+                                  opts)[0])
+        if not math.isfinite(t) or t <= hi or hi >= FLICKER_SPAN_MAX_S:
+            return hi
+        hi = min(_decade_up(t), FLICKER_SPAN_MAX_S)
+
+
+def run_options(gyro, rate_dps: float, accel_ms2: float, thresholds_deg=THRESHOLDS_DEG,
+                rule: str = "linear", n_sigma: float = 1.0,
+                options: SimOptions = DEFAULT_OPTIONS, horizons_s=HORIZONS_S) -> SimOptions:
+    """options with the flicker span following the run (flicker_span_s); unchanged without B_f."""
+    spec = resolve_gyro(gyro)
+    options = check_options(options)
+    if not spec.bias_instability_dps:
+        return options
+    lo = options.conventions.flicker_tau_range_s[0]
+    hi = flicker_span_s(spec, rate_dps, accel_ms2, thresholds_deg, rule, n_sigma, options,
+                        horizons_s)
+    return options.replace(flicker_tau_range_s=(lo, hi))
 
 
 def _envelope(spec, rate_dps, accel_ms2, rule, n_sigma, options):
@@ -788,7 +848,8 @@ def error_budget(gyro, rate_dps: float = 10.0, accel_ms2: float = 10.0,
                  thresholds_deg: Sequence[float] = THRESHOLDS_DEG, rule: str = "linear",
                  n_sigma: float = 1.0, options: SimOptions = DEFAULT_OPTIONS,
                  simulate_max_s: float = 3600.0, noise_fs_max_s: float = 60.0,
-                 n_noise_runs: int = 200, long_fs_hz: float | None = 8.0) -> Budget:
+                 n_noise_runs: int = 200, long_fs_hz: float | None = 8.0,
+                 flicker_follows_run: bool = True) -> Budget:
     """Closed-form and simulated error budget of one gyro (module docstring: what and how).
 
     Parameters
@@ -816,6 +877,10 @@ def error_budget(gyro, rate_dps: float = 10.0, accel_ms2: float = 10.0,
     long_fs_hz : float or None
         Low sample rate of the long horizons (see the module docstring for when it is used;
         otherwise the long random horizons are not simulated, nan). None: never.
+    flicker_follows_run : bool
+        True (default): the bias instability stays flicker noise up to the time to the largest
+        threshold, at least one day (flicker_span_s; the span used is in
+        Budget.options.conventions.flicker_tau_range_s). False: the conventions' span as given.
 
     Returns
     -------
@@ -840,6 +905,8 @@ def error_budget(gyro, rate_dps: float = 10.0, accel_ms2: float = 10.0,
     noise_fs_max_s = check_nonnegative("noise_fs_max_s", noise_fs_max_s)
     if long_fs_hz is not None:
         long_fs_hz = check_positive("long_fs_hz", long_fs_hz)
+    if flicker_follows_run:
+        options = run_options(spec, rate_dps, accel_ms2, thr, rule, n_sigma, options, hs)
     conv, fs = options.conventions, options.fs_hz
 
     # ---- closed form
@@ -1097,7 +1164,8 @@ def summary_table(gyros: Sequence = GYRO_NAMES, rates_dps: Sequence[float] = (0.
         spec = resolve_gyro(g)
         for rate in rates_dps:
             for case, frac in bias_cases.items():
-                opts = options.replace(bias_fraction=sign * float(frac))
+                opts = run_options(spec, rate, accel_ms2, thr, rule, n_sigma,
+                                   options.replace(bias_fraction=sign * float(frac)))
                 times = crossing_time_s(spec, rate, accel_ms2, thr, rule, n_sigma, opts)
                 tot = combine(closed_form_errors(spec, rate, accel_ms2, list(at), opts), rule,
                               n_sigma)
@@ -1145,6 +1213,13 @@ class Comparison:
         return self.budgets[self.ranking[i][0]]
 
 
+def _comparable(value):
+    """A budget attribute as compare() checks it: the flicker span is each gyro's own."""
+    if isinstance(value, SimOptions):
+        return value.replace(flicker_tau_range_s=DEFAULT_CONVENTIONS.flicker_tau_range_s)
+    return value
+
+
 def compare(budgets: Sequence[Budget]) -> Comparison:
     """Rank budgets by their closed-form time to each threshold.
 
@@ -1160,7 +1235,7 @@ def compare(budgets: Sequence[Budget]) -> Comparison:
     ref = budgets[0]
     for b in budgets[1:]:
         for attr in ("rate_dps", "accel_ms2", "rule", "n_sigma", "options"):
-            if getattr(b, attr) != getattr(ref, attr):
+            if _comparable(getattr(b, attr)) != _comparable(getattr(ref, attr)):
                 raise ValueError(f"budgets: {b.name} and {ref.name} differ in {attr} "
                                  f"({getattr(b, attr)!r} vs {getattr(ref, attr)!r}); compare "
                                  "gyros under the same conditions")
