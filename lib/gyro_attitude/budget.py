@@ -124,8 +124,8 @@ from ._validate import check_count, check_nonnegative, check_positive, grid_inde
 from .experiment import SimOptions, constant_profile, simulate, check_options
 from .gyros import EXAMPLE_GYRO_JSON, example_gyro_path, resolve_gyro
 from .sensors import (GYRO_NAMES, Conventions, ErrorSources, GyroSpec,
-                      accel_sensitivity_rps_per_ms2, bias_rps,
-                      scale_factor_error)
+                      accel_sensitivity_rps_per_ms2, bias_rps, flicker_gm_terms,
+                      noise_sigma_rps, rate_random_walk_rps_per_rts, scale_factor_error)
 from .units import RAD
 
 __all__ = [
@@ -135,7 +135,9 @@ __all__ = [
     "parse_gyros", "output_name", "OutputPaths", "output_paths", "horizon_label",
     "threshold_label", "closed_form_errors",
     "combine", "shares", "drift_dps", "arw_deg_per_rts", "crossing_time_s", "ONE_DAY_S",
-    "FLICKER_SPAN_MAX_S", "flicker_span_s", "run_options",
+    "FLICKER_SPAN_MAX_S", "flicker_span_s", "run_options", "SATURATION_RTOL",
+    "RANDOM_CLIP_SIGMAS", "Saturation", "saturation", "TIE_RTOL", "rank_longest",
+    "dominant_source", "AtRest",
     "noise_rate_independent", "Budget", "error_budget", "SummaryRow", "summary_table",
     "Comparison", "compare",
 ]
@@ -153,7 +155,9 @@ COMBINE_RULES = {
     "worst_case": "|e_B| + |e_S| + |e_K| + n_sigma sigma: every deterministic source at its "
                   "datasheet maximum with the worst sign",
 }
-HORIZONS_S = (1.0, 10.0, 60.0, 3600.0)
+# read at 1 s, 10 s, 1 min, 1 h and one day (the last in closed form with the default
+# simulate_max_s): navigation grades reach their thresholds in hours to days
+HORIZONS_S = (1.0, 10.0, 60.0, 3600.0, 86400.0)
 THRESHOLDS_DEG = (0.1, 1.0)
 # crossing times are searched up to here (about 32,000 years); beyond: never
 MAX_TIME_S = 1e12
@@ -165,6 +169,15 @@ DEFAULT_CONVENTIONS = Conventions(disturbed_axes=(0,))
 DEFAULT_OPTIONS = SimOptions(conventions=DEFAULT_CONVENTIONS)
 CORRECTED_BIAS_FRACTION = 0.01
 ONE_DAY_S = 86400.0
+# the output saturates when the constant measured rate exceeds the range by more than this
+# (relative): at the range itself clipping changes nothing, and float noise must not flip it
+SATURATION_RTOL = 1e-9
+# two crossing times (or shares) within this relative difference are a tie: the order given
+# (the sources' order of SOURCES) decides, never float noise
+TIE_RTOL = 1e-9
+# the random part clips when the constant rate plus this many standard deviations reaches the
+# range (0.27 % of white Gaussian samples lie beyond 3 sigma)
+RANDOM_CLIP_SIGMAS = 3.0
 # the bias instability's flicker span is extended up to here at most (about 32 years)
 FLICKER_SPAN_MAX_S = 1e9
 # Batches of random runs are split so one simulate() call holds at most this many samples.
@@ -333,6 +346,63 @@ def _times(t_s, name: str = "t_s") -> np.ndarray:
     return t
 
 
+@dataclass(frozen=True)
+class Saturation:
+    """Whether, and how, the gyro's output clips at +-range in a constant-rate run.
+
+    Attributes
+    ----------
+    measured_dps : float
+        The constant measured roll rate without the random terms, (omega_i + B + S a_r)(1 + k).
+    range_dps : float
+    deterministic : bool
+        |measured_dps| > range_dps (1 + SATURATION_RTOL): the output sits at +-range; the
+        deterministic error is that of the clipped rate, -(clip - omega_i) t, exactly.
+    random : bool
+        |measured_dps| + RANDOM_CLIP_SIGMAS x the rate std of the random terms (white noise per
+        sample, the bias instability's stationary std, the rate random walk at the last
+        horizon) reaches the range: the random part clips and its closed form is no longer
+        exact.
+    pinned : bool
+        deterministic, and still beyond the range by those standard deviations: the output is
+        the constant +-range, so the random part is zero (to RANDOM_CLIP_SIGMAS).
+    """
+
+    measured_dps: float
+    range_dps: float
+    deterministic: bool
+    random: bool
+    pinned: bool = False
+
+    @property
+    def any(self) -> bool:
+        return self.deterministic or self.random
+
+
+def saturation(gyro, rate_dps: float, accel_ms2: float,
+               options: SimOptions = DEFAULT_OPTIONS, t_max_s: float = 3600.0) -> Saturation:
+    """How the output clips at +-range in a constant-rate run (Saturation; never if saturate
+    is off in the conventions)."""
+    spec = resolve_gyro(gyro)
+    options = check_options(options)
+    conv = options.conventions
+    k = scale_factor_error(spec, conv)
+    meas = (rate_dps + (bias_rps(spec, conv) + accel_sensitivity_rps_per_ms2(spec, conv)
+                        * accel_ms2) * RAD) * (1.0 + k)
+    lim = spec.range_dps
+    if not conv.saturate:
+        return Saturation(float(meas), lim, False, False)
+    det = abs(meas) > lim * (1.0 + SATURATION_RTOL)
+    sig = noise_sigma_rps(spec, options.fs_hz, conv) ** 2
+    if spec.bias_instability_dps:
+        sig += float(np.sum(flicker_gm_terms(spec, conv)[1] ** 2))
+    sig += (rate_random_walk_rps_per_rts(spec) ** 2) * t_max_s
+    spread = RANDOM_CLIP_SIGMAS * math.sqrt(sig) * RAD * abs(1.0 + k)
+    rand = abs(meas) + spread >= lim
+    pinned = det and abs(meas) - spread > lim * (1.0 + SATURATION_RTOL)
+    return Saturation(float(meas), lim, bool(det), bool(rand), bool(pinned))
+
+
 def closed_form_errors(gyro, rate_dps: float, accel_ms2: float, t_s,
                        options: SimOptions = DEFAULT_OPTIONS) -> dict[str, np.ndarray]:
     """Closed-form roll error of each source alone, of the deterministic and the random parts.
@@ -374,6 +444,14 @@ def closed_form_errors(gyro, rate_dps: float, accel_ms2: float, t_s,
         "bias_instability": (closed_form.bias_instability_angle_std_deg(spec, t, fs, conv)
                              if spec.bias_instability_dps else np.zeros(t.shape)),
     }
+    sat = saturation(spec, rate_dps, accel_ms2, options)
+    if sat.deterministic:
+        # the output sits at +-range: the error is that of the clipped rate, exactly
+        clipped = math.copysign(sat.range_dps, sat.measured_dps)
+        out["deterministic"] = -(clipped - rate_dps) * t
+    if sat.pinned:
+        for src in RANDOM_SOURCES:
+            out[src] = np.zeros(t.shape)
     out["random"] = np.sqrt(sum(np.square(out[s]) for s in RANDOM_SOURCES))
     out["random_total"] = out["random"] * (1.0 + scale_factor_error(spec, conv))
     return {k: _plain(v) for k, v in out.items()}
@@ -451,8 +529,8 @@ def drift_dps(gyro, rate_dps: float, accel_ms2: float,
         return float(abs(bias_rps(spec, conv) * RAD)
                      + abs(accel_sensitivity_rps_per_ms2(spec, conv) * RAD * accel_ms2)
                      + abs(rate_dps * scale_factor_error(spec, conv)))
-    return float(abs(closed_form.first_order_error_deg(
-        spec, rate_dps, accel_ms2, 1.0, ErrorSources.only(*DETERMINISTIC_SOURCES), conv)))
+    return float(abs(closed_form_errors(spec, rate_dps, accel_ms2, [1.0],
+                                        options)["deterministic"][0]))
 
 
 def arw_deg_per_rts(gyro, options: SimOptions = DEFAULT_OPTIONS,
@@ -718,12 +796,28 @@ def _log_indices(n: int, n_points: int = 600) -> np.ndarray:
     return np.unique(np.geomspace(1, n - 1, n_points).astype(int))
 
 
+def _leader(stack: np.ndarray) -> tuple:
+    """(index of the largest row per column, whether defined); ties within TIE_RTOL go to the
+    first row, so float noise never changes the answer. stack: shape (n_keys, n), nan = none."""
+    defined = np.any(np.isfinite(stack), axis=0)
+    v = np.nan_to_num(stack, nan=-np.inf)
+    top = np.max(v, axis=0)
+    near = v >= top - TIE_RTOL * np.abs(top)
+    return np.argmax(near, axis=0), defined
+
+
+def dominant_source(shares_at: Mapping[str, float]) -> str:
+    """The source with the largest share ("none" if no share is defined); a tie within
+    TIE_RTOL goes to the first in SOURCES order."""
+    keys = [k for k in SOURCES if k in shares_at]
+    idx, ok = _leader(np.array([[float(shares_at[k])] for k in keys]))
+    return keys[int(idx[0])] if ok[0] else "none"
+
+
 def _dominance(t: np.ndarray, sh: Mapping[str, np.ndarray]) -> tuple:
     """(source, t_from, t_to) intervals in which each source has the largest share."""
     keys = list(sh)
-    stack = np.stack([np.nan_to_num(sh[k], nan=-1.0) for k in keys])
-    idx = np.argmax(stack, axis=0)
-    valid = np.max(stack, axis=0) > 0
+    idx, valid = _leader(np.stack([np.asarray(sh[k], dtype=float) for k in keys]))
     out = []
     for i in range(t.size):
         if not valid[i]:
@@ -734,6 +828,40 @@ def _dominance(t: np.ndarray, sh: Mapping[str, np.ndarray]) -> tuple:
         else:
             out.append([k, float(t[i]), float(t[i])])
     return tuple((k, a, b) for k, a, b in out)
+
+
+@dataclass(frozen=True)
+class AtRest:
+    """The closed-form budget of the same gyro at rest (omega_i = 0, the same a_r).
+
+    Attributes
+    ----------
+    options : SimOptions
+        As the budget's, with the flicker span of the run at rest (flicker_span_s).
+    closed_form : dict key -> ndarray, shape (n_h,)
+        As Budget.closed_form, at the budget's horizons.
+    shares : dict source -> ndarray, shape (n_h,)
+    time_to_s : ndarray, shape (n_thr,)
+        When the total reaches each threshold, s (inf: never within MAX_TIME_S).
+    drift_dps : float
+    curves : dict
+        "t_s" and the closed-form magnitudes per key on it, "total".
+    dominance : tuple of (source, t_from_s, t_to_s)
+    saturation : Saturation
+    """
+
+    options: SimOptions
+    closed_form: dict
+    shares: dict
+    time_to_s: np.ndarray
+    drift_dps: float
+    curves: dict
+    dominance: tuple
+    saturation: "Saturation"
+
+    def dominant(self, i: int) -> str:
+        """The source with the largest share at horizon index i."""
+        return dominant_source({s: self.shares[s][i] for s in SOURCES})
 
 
 @dataclass(frozen=True)
@@ -786,6 +914,12 @@ class Budget:
         Wall time of each part of the simulation, s (not for printing: it varies run to run).
     settings : dict
         Everything else that produced the budget.
+    saturation : Saturation
+        Whether the output clips at +-range in this run (then the closed-form deterministic
+        error is that of the clipped rate, and the per-source split does not apply).
+    at_rest : AtRest
+        The same gyro at rest (omega_i = 0, the same a_r), closed form: bias and noise without
+        the scale factor.
     """
 
     spec: GyroSpec
@@ -813,6 +947,8 @@ class Budget:
     random_present: tuple
     timings_s: dict = field(default_factory=dict)
     settings: dict = field(default_factory=dict)
+    saturation: "Saturation | None" = None
+    at_rest: "AtRest | None" = None
 
     @property
     def name(self) -> str:
@@ -833,8 +969,272 @@ class Budget:
     def dominant(self, i: int, side: str = "closed_form") -> str:
         """The source with the largest share at horizon index i."""
         sh = self.shares_closed_form if side == "closed_form" else self.shares_simulated
-        vals = {s: sh[s][i] for s in SOURCES}
-        return max(vals, key=lambda s: -1.0 if np.isnan(vals[s]) else vals[s])
+        return dominant_source({s: sh[s][i] for s in SOURCES})
+
+
+@dataclass(frozen=True)
+class _Plan:
+    """What one budget computes: the checked arguments and the options of the run."""
+
+    spec: GyroSpec
+    source: str
+    rate_dps: float
+    accel_ms2: float
+    horizons_s: np.ndarray
+    thresholds_deg: np.ndarray
+    rule: str
+    n_sigma: float
+    options: SimOptions
+    simulate_max_s: float
+    noise_fs_max_s: float
+    n_noise_runs: int
+    long_fs_hz: float | None
+    present: tuple
+
+    @property
+    def sim_h(self) -> np.ndarray:
+        return self.horizons_s[self.horizons_s <= self.simulate_max_s]
+
+    @property
+    def short_h(self) -> np.ndarray:
+        return self.sim_h[self.sim_h <= self.noise_fs_max_s]
+
+    @property
+    def long_h(self) -> np.ndarray:
+        return self.sim_h[self.sim_h > self.noise_fs_max_s]
+
+
+def _plan(gyro, rate_dps, accel_ms2, horizons_s, thresholds_deg, rule, n_sigma, options,
+          simulate_max_s, noise_fs_max_s, n_noise_runs, long_fs_hz,
+          flicker_follows_run) -> _Plan:
+    """Check error_budget's arguments, and choose the flicker span of the run."""
+    spec = resolve_gyro(gyro)
+    source = gyro if isinstance(gyro, str) else str(gyro) if isinstance(gyro, Path) \
+        else spec.name
+    _check_combine(rule)
+    n_sigma = check_nonnegative("n_sigma", n_sigma)
+    options = check_options(options)
+    rate_dps = _check_real("rate_dps", rate_dps)
+    accel_ms2 = _check_real("accel_ms2", accel_ms2)
+    hs = _times(horizons_s, "horizons_s")
+    if np.any(hs <= 0) or np.any(np.diff(hs) <= 0):
+        raise ValueError(f"horizons_s: must be > 0 and increasing, got {list(horizons_s)}")
+    thr = _times(thresholds_deg, "thresholds_deg")
+    if np.any(thr <= 0):
+        raise ValueError(f"thresholds_deg: must be > 0, got {list(thresholds_deg)}")
+    n_noise_runs = check_count("n_noise_runs", n_noise_runs, minimum=2)
+    simulate_max_s = check_nonnegative("simulate_max_s", simulate_max_s)
+    noise_fs_max_s = check_nonnegative("noise_fs_max_s", noise_fs_max_s)
+    if long_fs_hz is not None:
+        long_fs_hz = check_positive("long_fs_hz", long_fs_hz)
+    if flicker_follows_run:
+        options = run_options(spec, rate_dps, accel_ms2, thr, rule, n_sigma, options, hs)
+    present = tuple(s for s in RANDOM_SOURCES
+                    if _source_value(spec, s, rate_dps, accel_ms2, options.conventions) != 0)
+    return _Plan(spec, str(source), rate_dps, accel_ms2, hs, thr, rule, n_sigma, options,
+                 simulate_max_s, noise_fs_max_s, n_noise_runs, long_fs_hz, present)
+
+
+def _closed_form_side(spec, rate_dps, accel_ms2, hs, thr, rule, n_sigma, options) -> dict:
+    """Closed-form errors at the horizons, the total, its coefficients and crossing times."""
+    cf = closed_form_errors(spec, rate_dps, accel_ms2, hs, options)
+    cf["total"] = combine(cf, rule, n_sigma)
+    cf["random_long_fs"] = np.full(hs.shape, np.nan)
+    env = _envelope(spec, rate_dps, accel_ms2, rule, n_sigma, options)
+    return dict(closed_form=cf, drift_dps=drift_dps(spec, rate_dps, accel_ms2, options, rule),
+                arw_deg_per_rts=arw_deg_per_rts(spec, options),
+                time_to_s=_first_crossing_of(env, thr, MAX_TIME_S))
+
+
+def _deterministic_runs(plan: _Plan, sim: dict, timings: dict) -> tuple:
+    """The noise-free runs of each deterministic key into sim; (det_short, det_long) curves."""
+    spec, rate_dps, accel_ms2 = plan.spec, plan.rate_dps, plan.accel_ms2
+    options, conv, fs = plan.options, plan.options.conventions, plan.options.fs_hz
+    noise_fs_max_s, long_fs_hz = plan.noise_fs_max_s, plan.long_fs_hz
+    n_noise_runs, present, hs = plan.n_noise_runs, plan.present, plan.horizons_s
+    sim_h, short_h, long_h = plan.sim_h, plan.short_h, plan.long_h
+    span = float(sim_h[-1])
+    short_span = float(short_h[-1]) if short_h.size else 0.0
+    low = (options.replace(fs_hz=long_fs_hz)
+           if long_fs_hz is not None and long_h.size else None)
+    det_low = low is not None and options.taylor_order is None
+    for h in sim_h:
+        step_opts = low if (h > noise_fs_max_s and low is not None) else options
+        _check_update_time(h, step_opts)
+    # deterministic runs: fs_hz to the short span (or everything), low rate for the rest
+    det_short = {}
+    det_long = {}
+    short_det_span = short_span if det_low else span
+    for key in _DETERMINISTIC_RUNS:
+        zero = _source_value(spec, key, rate_dps, accel_ms2, conv) == 0
+        t0 = time.perf_counter()
+        for store, span_k, opts in ((det_short, short_det_span, options),
+                                    (det_long, span if det_low else 0.0, low)):
+            if span_k <= 0:
+                continue
+            if zero:
+                n_up = int(round(span_k * opts.fs_hz / opts.minor_steps))
+                store[key] = (np.arange(n_up + 1) * opts.minor_steps / opts.fs_hz,
+                              np.zeros(n_up + 1))
+            else:
+                store[key] = _deterministic_run(spec, key, rate_dps, accel_ms2, span_k,
+                                                opts)
+        timings[f"{key} runs"] = time.perf_counter() - t0
+        for j, h in enumerate(sim_h):
+            short = h <= short_det_span
+            tg, curve = (det_short if short else det_long)[key]
+            rate_hz = fs if short else long_fs_hz
+            sim[key][j] = curve[grid_index(tg, h, "horizons_s",
+                                           f"attitude update time of the {rate_hz:g} Hz "
+                                           "runs")]
+
+    return det_short, det_long, short_det_span
+
+
+def _random_runs(plan: _Plan, sim: dict, timings: dict, cf: dict) -> tuple:
+    """The random batches into sim (cf gains the low rate's closed form); their std curves."""
+    spec, rate_dps, accel_ms2 = plan.spec, plan.rate_dps, plan.accel_ms2
+    options, conv, fs = plan.options, plan.options.conventions, plan.options.fs_hz
+    noise_fs_max_s, long_fs_hz = plan.noise_fs_max_s, plan.long_fs_hz
+    n_noise_runs, present, hs = plan.n_noise_runs, plan.present, plan.horizons_s
+    sim_h, short_h, long_h = plan.sim_h, plan.short_h, plan.long_h
+    span = float(sim_h[-1])
+    short_span = float(short_h[-1]) if short_h.size else 0.0
+    long_fs_used = None
+    ss = np.random.SeedSequence(options.seed).spawn(2 + len(RANDOM_SOURCES))
+    # each random term alone at fs_hz for the short horizons
+    short_std = {}
+    t_short = np.zeros(0)
+    for i, src in enumerate(RANDOM_SOURCES):
+        if not short_h.size:
+            break
+        if src not in present:
+            sim[src][: short_h.size] = 0.0
+            continue
+        t0 = time.perf_counter()
+        seed = ss[0] if src == "noise" else ss[2 + i]
+        t_short, std = _random_batch(spec, ErrorSources.only(src), rate_dps, accel_ms2,
+                                     short_span, options, n_noise_runs,
+                                     np.random.default_rng(seed))
+        timings[f"{src}, {n_noise_runs} runs of {short_span:g} s at {fs:g} Hz"] = \
+            time.perf_counter() - t0
+        short_std[src] = std
+        for j, h in enumerate(short_h):
+            sim[src][j] = std[grid_index(t_short, h, "horizons_s",
+                                         f"attitude update time of the {fs:g} Hz runs")]
+    if short_h.size:
+        sim["random"][: short_h.size] = np.sqrt(sum(
+            np.square(sim[s][: short_h.size]) for s in RANDOM_SOURCES))
+    # all random terms together at the low rate, for the long horizons and as a check
+    t_long = std_long = np.zeros(0)
+    if (long_fs_hz is not None and present
+            and noise_rate_independent(spec, fs, long_fs_hz, conv,
+                                       long_h if long_h.size else sim_h)
+            and (long_h.size or long_fs_hz != fs)):
+        long_fs_used = float(long_fs_hz)
+        low_opts = options.replace(fs_hz=long_fs_hz)
+        cf["random_long_fs"] = closed_form_errors(spec, rate_dps, accel_ms2, hs,
+                                                  low_opts)["random"]
+        t0 = time.perf_counter()
+        t_long, std_long = _random_batch(spec, _RANDOM_ALL, rate_dps, accel_ms2, span,
+                                         low_opts, n_noise_runs,
+                                         np.random.default_rng(ss[1]))
+        timings[f"random, {n_noise_runs} runs of {span:g} s at {long_fs_used:g} Hz"] = \
+            time.perf_counter() - t0
+        for j, h in enumerate(sim_h):
+            v = std_long[grid_index(t_long, h, "horizons_s",
+                                    f"attitude update time of the {long_fs_used:g} Hz "
+                                    "runs")]
+            sim["random_long_fs"][j] = v
+            if h > noise_fs_max_s:
+                sim["random"][j] = v
+                for src in RANDOM_SOURCES:
+                    # a term alone in the batch is measured by it; an absent one is 0
+                    if present == (src,):
+                        sim[src][j] = v
+                    elif src not in present:
+                        sim[src][j] = 0.0
+    elif not present:
+        sim["random_long_fs"][:] = np.nan
+        for j, h in enumerate(sim_h):
+            sim["random"][j] = 0.0
+            for src in RANDOM_SOURCES:
+                sim[src][j] = 0.0
+    return t_short, short_std, t_long, std_long, long_fs_used
+
+
+def _simulated_total(plan: _Plan, sim: dict, det_short, det_long, t_short, short_std, t_long,
+                     std_long) -> tuple:
+    """The simulated total at the horizons (into sim), and as a curve: (t_sim, sim_t,
+    sim_total, span)."""
+    spec, rate_dps, accel_ms2 = plan.spec, plan.rate_dps, plan.accel_ms2
+    options, conv, fs = plan.options, plan.options.conventions, plan.options.fs_hz
+    noise_fs_max_s, long_fs_hz = plan.noise_fs_max_s, plan.long_fs_hz
+    n_noise_runs, present, hs = plan.n_noise_runs, plan.present, plan.horizons_s
+    rule, n_sigma, thr = plan.rule, plan.n_sigma, plan.thresholds_deg
+    short_h, long_h = plan.short_h, plan.long_h
+    k = scale_factor_error(spec, conv)
+    t_sim = [np.nan] * len(thr)
+    sim_t = sim_total = np.zeros(0)
+    sim["random_total"] = sim["random"] * (1.0 + k)
+    sim["total"] = combine(sim, rule, n_sigma)
+
+    # the simulated total as a curve: fs_hz grid to the short span, low-rate grid after
+    parts_t, parts_rand, parts_det = [], [], []
+    if t_short.size or (short_h.size and not present):
+        tg = t_short if t_short.size else det_short["bias"][0]
+        parts_t.append(tg)
+        parts_rand.append(np.sqrt(sum(np.square(v) for v in short_std.values()))
+                          if short_std else np.zeros(tg.size))
+        parts_det.append({kk: np.interp(tg, *det_short[kk]) for kk in det_short})
+    if t_long.size or (long_h.size and not present and det_long):
+        tl = t_long if t_long.size else det_long["bias"][0]
+        keep = tl > (parts_t[0][-1] if parts_t else -1.0)
+        parts_t.append(tl[keep])
+        parts_rand.append(std_long[keep] if t_long.size else np.zeros(int(keep.sum())))
+        src_det = det_long if det_long else det_short
+        parts_det.append({kk: np.interp(tl[keep], *src_det[kk]) for kk in src_det})
+    if parts_t:
+        tc = np.concatenate(parts_t)
+        errs = {kk: np.concatenate([p[kk] for p in parts_det]) for kk in _DETERMINISTIC_RUNS}
+        errs["random_total"] = np.concatenate(parts_rand) * (1.0 + k)
+        env_sim = combine(errs, rule, n_sigma)
+        t_sim = [_first_crossing(tc, env_sim, x) for x in thr]
+        sel = _log_indices(tc.size)
+        sim_t, sim_total = tc[sel], env_sim[sel]
+        span = float(tc[-1])
+    else:
+        span = 0.0
+
+    return t_sim, sim_t, sim_total, span
+
+
+def _curves(spec, rate_dps, accel_ms2, hs, t_to, rule, n_sigma, options) -> dict:
+    """Closed-form magnitudes on a log grid of times spanning the horizons and crossings."""
+    finite = t_to[np.isfinite(t_to)]
+    t_lo = min(1e-2, 0.03 * finite.min()) if finite.size else 1e-2
+    t_hi = max(float(hs[-1]), 3.0 * finite.max() if finite.size else 0.0) * 1.5
+    tc = np.geomspace(t_lo, t_hi, 400)
+    cc = closed_form_errors(spec, rate_dps, accel_ms2, tc, options)
+    return {"t_s": tc, **{kk: _plain(np.abs(v)) for kk, v in cc.items()},
+            "total": combine(cc, rule, n_sigma), "_errors": cc}
+
+
+def _at_rest(plan: _Plan, flicker_follows_run: bool, options_given: SimOptions) -> "AtRest":
+    """The same gyro at rest (omega_i = 0, the same a_r), closed form."""
+    spec, hs, thr = plan.spec, plan.horizons_s, plan.thresholds_deg
+    opts = (run_options(spec, 0.0, plan.accel_ms2, thr, plan.rule, plan.n_sigma, options_given,
+                        hs) if flicker_follows_run else options_given)
+    side = _closed_form_side(spec, 0.0, plan.accel_ms2, hs, thr, plan.rule, plan.n_sigma, opts)
+    curves = _curves(spec, 0.0, plan.accel_ms2, hs, side["time_to_s"], plan.rule, plan.n_sigma,
+                     opts)
+    cc = curves.pop("_errors")
+    dominance = _dominance(curves["t_s"], shares(cc, plan.rule, plan.n_sigma))
+    return AtRest(options=opts, closed_form=side["closed_form"],
+                  shares=shares(side["closed_form"], plan.rule, plan.n_sigma),
+                  time_to_s=side["time_to_s"], drift_dps=side["drift_dps"], curves=curves,
+                  dominance=dominance,
+                  saturation=saturation(spec, 0.0, plan.accel_ms2, opts, float(hs[-1])))
 
 
 def _check_real(name: str, v) -> float:
@@ -886,201 +1286,57 @@ def error_budget(gyro, rate_dps: float = 10.0, accel_ms2: float = 10.0,
     -------
     Budget
     """
-    spec = resolve_gyro(gyro)
-    source = gyro if isinstance(gyro, str) else str(gyro) if isinstance(gyro, Path) \
-        else spec.name
-    _check_combine(rule)
-    n_sigma = check_nonnegative("n_sigma", n_sigma)
-    options = check_options(options)
-    rate_dps = _check_real("rate_dps", rate_dps)
-    accel_ms2 = _check_real("accel_ms2", accel_ms2)
-    hs = _times(horizons_s, "horizons_s")
-    if np.any(hs <= 0) or np.any(np.diff(hs) <= 0):
-        raise ValueError(f"horizons_s: must be > 0 and increasing, got {list(horizons_s)}")
-    thr = _times(thresholds_deg, "thresholds_deg")
-    if np.any(thr <= 0):
-        raise ValueError(f"thresholds_deg: must be > 0, got {list(thresholds_deg)}")
-    n_noise_runs = check_count("n_noise_runs", n_noise_runs, minimum=2)
-    simulate_max_s = check_nonnegative("simulate_max_s", simulate_max_s)
-    noise_fs_max_s = check_nonnegative("noise_fs_max_s", noise_fs_max_s)
-    if long_fs_hz is not None:
-        long_fs_hz = check_positive("long_fs_hz", long_fs_hz)
-    if flicker_follows_run:
-        options = run_options(spec, rate_dps, accel_ms2, thr, rule, n_sigma, options, hs)
-    conv, fs = options.conventions, options.fs_hz
+    given = check_options(options)
+    plan = _plan(gyro, rate_dps, accel_ms2, horizons_s, thresholds_deg, rule, n_sigma, options,
+                 simulate_max_s, noise_fs_max_s, n_noise_runs, long_fs_hz, flicker_follows_run)
+    spec, options, hs, thr = plan.spec, plan.options, plan.horizons_s, plan.thresholds_deg
+    rule, n_sigma = plan.rule, plan.n_sigma
 
     # ---- closed form
-    cf = closed_form_errors(spec, rate_dps, accel_ms2, hs, options)
-    cf["total"] = combine(cf, rule, n_sigma)
-    cf["random_long_fs"] = np.full(hs.shape, np.nan)
-    drift = drift_dps(spec, rate_dps, accel_ms2, options, rule)
-    arw = arw_deg_per_rts(spec, options)
-    env = _envelope(spec, rate_dps, accel_ms2, rule, n_sigma, options)
-    t_to = _first_crossing_of(env, thr, MAX_TIME_S)
-    present = tuple(s for s in RANDOM_SOURCES
-                    if _source_value(spec, s, rate_dps, accel_ms2, conv) != 0)
+    side = _closed_form_side(spec, plan.rate_dps, plan.accel_ms2, hs, thr, rule, n_sigma,
+                             options)
+    cf, t_to = side["closed_form"], side["time_to_s"]
 
     # ---- simulation
     nan = np.full(hs.shape, np.nan)
     sim = {k: nan.copy() for k in KEYS + ("random_total", "random_long_fs")}
     timings = {}
-    sim_h = hs[hs <= simulate_max_s]
     sim_t = sim_total = np.zeros(0)
     long_fs_used = None
     span = 0.0
     t_sim = [np.nan] * len(thr)
-    k = scale_factor_error(spec, conv)
-    if sim_h.size:
-        span = float(sim_h[-1])
-        short_h = sim_h[sim_h <= noise_fs_max_s]
-        long_h = sim_h[sim_h > noise_fs_max_s]
-        short_span = float(short_h[-1]) if short_h.size else 0.0
-        low = (options.replace(fs_hz=long_fs_hz)
-               if long_fs_hz is not None and long_h.size else None)
-        det_low = low is not None and options.taylor_order is None
-        for h in sim_h:
-            step_opts = low if (h > noise_fs_max_s and low is not None) else options
-            _check_update_time(h, step_opts)
-        # deterministic runs: fs_hz to the short span (or everything), low rate for the rest
-        det_short = {}
-        det_long = {}
-        short_det_span = short_span if det_low else span
-        for key in _DETERMINISTIC_RUNS:
-            zero = _source_value(spec, key, rate_dps, accel_ms2, conv) == 0
-            t0 = time.perf_counter()
-            for store, span_k, opts in ((det_short, short_det_span, options),
-                                        (det_long, span if det_low else 0.0, low)):
-                if span_k <= 0:
-                    continue
-                if zero:
-                    n_up = int(round(span_k * opts.fs_hz / opts.minor_steps))
-                    store[key] = (np.arange(n_up + 1) * opts.minor_steps / opts.fs_hz,
-                                  np.zeros(n_up + 1))
-                else:
-                    store[key] = _deterministic_run(spec, key, rate_dps, accel_ms2, span_k,
-                                                    opts)
-            timings[f"{key} runs"] = time.perf_counter() - t0
-            for j, h in enumerate(sim_h):
-                short = h <= short_det_span
-                tg, curve = (det_short if short else det_long)[key]
-                rate_hz = fs if short else long_fs_hz
-                sim[key][j] = curve[grid_index(tg, h, "horizons_s",
-                                               f"attitude update time of the {rate_hz:g} Hz "
-                                               "runs")]
-
-        ss = np.random.SeedSequence(options.seed).spawn(2 + len(RANDOM_SOURCES))
-        # each random term alone at fs_hz for the short horizons
-        short_std = {}
-        t_short = np.zeros(0)
-        for i, src in enumerate(RANDOM_SOURCES):
-            if not short_h.size:
-                break
-            if src not in present:
-                sim[src][: short_h.size] = 0.0
-                continue
-            t0 = time.perf_counter()
-            seed = ss[0] if src == "noise" else ss[2 + i]
-            t_short, std = _random_batch(spec, ErrorSources.only(src), rate_dps, accel_ms2,
-                                         short_span, options, n_noise_runs,
-                                         np.random.default_rng(seed))
-            timings[f"{src}, {n_noise_runs} runs of {short_span:g} s at {fs:g} Hz"] = \
-                time.perf_counter() - t0
-            short_std[src] = std
-            for j, h in enumerate(short_h):
-                sim[src][j] = std[grid_index(t_short, h, "horizons_s",
-                                             f"attitude update time of the {fs:g} Hz runs")]
-        if short_h.size:
-            sim["random"][: short_h.size] = np.sqrt(sum(
-                np.square(sim[s][: short_h.size]) for s in RANDOM_SOURCES))
-        # all random terms together at the low rate, for the long horizons and as a check
-        t_long = std_long = np.zeros(0)
-        if (long_fs_hz is not None and present
-                and noise_rate_independent(spec, fs, long_fs_hz, conv,
-                                           long_h if long_h.size else sim_h)
-                and (long_h.size or long_fs_hz != fs)):
-            long_fs_used = float(long_fs_hz)
-            low_opts = options.replace(fs_hz=long_fs_hz)
-            cf["random_long_fs"] = closed_form_errors(spec, rate_dps, accel_ms2, hs,
-                                                      low_opts)["random"]
-            t0 = time.perf_counter()
-            t_long, std_long = _random_batch(spec, _RANDOM_ALL, rate_dps, accel_ms2, span,
-                                             low_opts, n_noise_runs,
-                                             np.random.default_rng(ss[1]))
-            timings[f"random, {n_noise_runs} runs of {span:g} s at {long_fs_used:g} Hz"] = \
-                time.perf_counter() - t0
-            for j, h in enumerate(sim_h):
-                v = std_long[grid_index(t_long, h, "horizons_s",
-                                        f"attitude update time of the {long_fs_used:g} Hz "
-                                        "runs")]
-                sim["random_long_fs"][j] = v
-                if h > noise_fs_max_s:
-                    sim["random"][j] = v
-                    for src in RANDOM_SOURCES:
-                        # a term alone in the batch is measured by it; an absent one is 0
-                        if present == (src,):
-                            sim[src][j] = v
-                        elif src not in present:
-                            sim[src][j] = 0.0
-        elif not present:
-            sim["random_long_fs"][:] = np.nan
-            for j, h in enumerate(sim_h):
-                sim["random"][j] = 0.0
-                for src in RANDOM_SOURCES:
-                    sim[src][j] = 0.0
-        sim["random_total"] = sim["random"] * (1.0 + k)
-        sim["total"] = combine(sim, rule, n_sigma)
-
-        # the simulated total as a curve: fs_hz grid to the short span, low-rate grid after
-        parts_t, parts_rand, parts_det = [], [], []
-        if t_short.size or (short_h.size and not present):
-            tg = t_short if t_short.size else det_short["bias"][0]
-            parts_t.append(tg)
-            parts_rand.append(np.sqrt(sum(np.square(v) for v in short_std.values()))
-                              if short_std else np.zeros(tg.size))
-            parts_det.append({kk: np.interp(tg, *det_short[kk]) for kk in det_short})
-        if t_long.size or (long_h.size and not present and det_long):
-            tl = t_long if t_long.size else det_long["bias"][0]
-            keep = tl > (parts_t[0][-1] if parts_t else -1.0)
-            parts_t.append(tl[keep])
-            parts_rand.append(std_long[keep] if t_long.size else np.zeros(int(keep.sum())))
-            src_det = det_long if det_long else det_short
-            parts_det.append({kk: np.interp(tl[keep], *src_det[kk]) for kk in src_det})
-        if parts_t:
-            tc = np.concatenate(parts_t)
-            errs = {kk: np.concatenate([p[kk] for p in parts_det]) for kk in _DETERMINISTIC_RUNS}
-            errs["random_total"] = np.concatenate(parts_rand) * (1.0 + k)
-            env_sim = combine(errs, rule, n_sigma)
-            t_sim = [_first_crossing(tc, env_sim, x) for x in thr]
-            sel = _log_indices(tc.size)
-            sim_t, sim_total = tc[sel], env_sim[sel]
-            span = float(tc[-1])
-        else:
-            span = 0.0
+    if plan.sim_h.size:
+        det_short, det_long, _ = _deterministic_runs(plan, sim, timings)
+        t_short, short_std, t_long, std_long, long_fs_used = _random_runs(plan, sim, timings,
+                                                                          cf)
+        t_sim, sim_t, sim_total, span = _simulated_total(plan, sim, det_short, det_long,
+                                                         t_short, short_std, t_long, std_long)
 
     sh_cf = shares(cf, rule, n_sigma)
     sh_sim = shares(sim, rule, n_sigma)
 
     # ---- curves for the plot and the dominance intervals
-    finite = t_to[np.isfinite(t_to)]
-    t_lo = min(1e-2, 0.03 * finite.min()) if finite.size else 1e-2
-    t_hi = max(float(hs[-1]), 3.0 * finite.max() if finite.size else 0.0) * 1.5
-    tc = np.geomspace(t_lo, t_hi, 400)
-    cc = closed_form_errors(spec, rate_dps, accel_ms2, tc, options)
-    curves = {"t_s": tc, **{kk: _plain(np.abs(v)) for kk, v in cc.items()},
-              "total": combine(cc, rule, n_sigma), "sim_t_s": sim_t, "sim_total": sim_total}
-    dominance = _dominance(tc, shares(cc, rule, n_sigma))
+    curves = _curves(spec, plan.rate_dps, plan.accel_ms2, hs, t_to, rule, n_sigma, options)
+    cc = curves.pop("_errors")
+    curves.update(sim_t_s=sim_t, sim_total=sim_total)
+    dominance = _dominance(curves["t_s"], shares(cc, rule, n_sigma))
 
-    return Budget(spec=spec, source=str(source), rate_dps=rate_dps, accel_ms2=accel_ms2,
-                  horizons_s=hs, thresholds_deg=thr, rule=rule, n_sigma=n_sigma,
-                  options=options, closed_form=cf,
+    return Budget(spec=spec, source=plan.source, rate_dps=plan.rate_dps,
+                  accel_ms2=plan.accel_ms2, horizons_s=hs, thresholds_deg=thr, rule=rule,
+                  n_sigma=n_sigma, options=options, closed_form=cf,
                   simulated={kk: _plain(v) for kk, v in sim.items()},
-                  shares_closed_form=sh_cf, shares_simulated=sh_sim, drift_dps=drift,
-                  arw_deg_per_rts=arw, time_to_s=t_to,
-                  time_to_s_simulated=np.array(t_sim, dtype=float), dominance=dominance,
-                  curves=curves, simulated_span_s=span, noise_runs=n_noise_runs,
-                  long_fs_hz=long_fs_used, random_present=present, timings_s=timings,
-                  settings=dict(simulate_max_s=simulate_max_s, noise_fs_max_s=noise_fs_max_s,
-                                long_fs_hz=long_fs_hz))
+                  shares_closed_form=sh_cf, shares_simulated=sh_sim,
+                  drift_dps=side["drift_dps"], arw_deg_per_rts=side["arw_deg_per_rts"],
+                  time_to_s=t_to, time_to_s_simulated=np.array(t_sim, dtype=float),
+                  dominance=dominance, curves=curves, simulated_span_s=span,
+                  noise_runs=plan.n_noise_runs, long_fs_hz=long_fs_used,
+                  random_present=plan.present, timings_s=timings,
+                  settings=dict(simulate_max_s=plan.simulate_max_s,
+                                noise_fs_max_s=plan.noise_fs_max_s,
+                                long_fs_hz=plan.long_fs_hz),
+                  saturation=saturation(spec, plan.rate_dps, plan.accel_ms2, options,
+                                        float(hs[-1])),
+                  at_rest=_at_rest(plan, flicker_follows_run, given))
 
 
 # --------------------------------------------------------------------------- summary
@@ -1174,8 +1430,7 @@ def summary_table(gyros: Sequence = GYRO_NAMES, rates_dps: Sequence[float] = (0.
                     if np.isfinite(tx):
                         sh = shares(closed_form_errors(spec, rate, accel_ms2, [tx], opts),
                                     rule, n_sigma)
-                        dom.append(max(SOURCES, key=lambda s: np.nan_to_num(sh[s][0],
-                                                                           nan=-1.0)))
+                        dom.append(dominant_source({s: sh[s][0] for s in SOURCES}))
                     else:
                         dom.append("none")
                 rows.append(SummaryRow(
@@ -1213,6 +1468,30 @@ class Comparison:
         return self.budgets[self.ranking[i][0]]
 
 
+def rank_longest(times_s) -> tuple:
+    """Indices of times_s, the longest first; times within TIE_RTOL (relative) keep their order.
+
+    A tie decided by float noise would reorder gyros from one machine to the next; so two
+    times whose ratio is within 1 +- TIE_RTOL count as equal and stay in the order given.
+    """
+    t = [float(x) for x in times_s]
+    order = list(range(len(t)))
+    # insertion sort: a later gyro moves ahead only if it is clearly longer
+    out = []
+    for j in order:
+        pos = len(out)
+        while pos > 0 and _clearly_longer(t[j], t[out[pos - 1]]):
+            pos -= 1
+        out.insert(pos, j)
+    return tuple(out)
+
+
+def _clearly_longer(a: float, b: float) -> bool:
+    if math.isinf(a) or math.isinf(b):
+        return a > b
+    return a > b * (1.0 + TIE_RTOL)
+
+
 def _comparable(value):
     """A budget attribute as compare() checks it: the flicker span is each gyro's own."""
     if isinstance(value, SimOptions):
@@ -1241,7 +1520,7 @@ def compare(budgets: Sequence[Budget]) -> Comparison:
                                  "gyros under the same conditions")
         if not np.array_equal(b.thresholds_deg, ref.thresholds_deg):
             raise ValueError(f"budgets: {b.name} and {ref.name} have different thresholds")
-    ranking = tuple(tuple(sorted(range(len(budgets)), key=lambda j: -budgets[j].time_to_s[i]))
+    ranking = tuple(rank_longest([b.time_to_s[i] for b in budgets])
                     for i in range(ref.thresholds_deg.size))
     return Comparison(budgets=budgets, thresholds_deg=ref.thresholds_deg.copy(),
                       ranking=ranking)
