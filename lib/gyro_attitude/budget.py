@@ -137,7 +137,7 @@ __all__ = [
     "combine", "shares", "drift_dps", "arw_deg_per_rts", "crossing_time_s", "ONE_DAY_S",
     "FLICKER_SPAN_MAX_S", "flicker_span_s", "run_options", "SATURATION_RTOL",
     "RANDOM_CLIP_SIGMAS", "Saturation", "saturation", "TIE_RTOL", "rank_longest",
-    "dominant_source", "AtRest",
+    "dominant_source", "AtRest", "check_fraction",
     "noise_rate_independent", "Budget", "error_budget", "SummaryRow", "summary_table",
     "Comparison", "compare",
 ]
@@ -1237,6 +1237,14 @@ def _at_rest(plan: _Plan, flicker_follows_run: bool, options_given: SimOptions) 
                   saturation=saturation(spec, 0.0, plan.accel_ms2, opts, float(hs[-1])))
 
 
+def check_fraction(name: str, value) -> float:
+    """value as a float if it is a fraction in [0, 1], else ValueError naming ``name``."""
+    if not (is_real(value) and np.isfinite(value) and 0.0 <= float(value) <= 1.0):
+        raise ValueError(f"{name}: must be a fraction in [0, 1] of the datasheet maximum, got "
+                         f"{value!r}")
+    return float(value)
+
+
 def _check_real(name: str, v) -> float:
     if not (is_real(v) and np.isfinite(v)):
         raise ValueError(f"{name}: must be a finite number, got {v!r}")
@@ -1412,6 +1420,8 @@ def summary_table(gyros: Sequence = GYRO_NAMES, rates_dps: Sequence[float] = (0.
     options = check_options(options)
     if bias_cases is None:
         bias_cases = {"datasheet": 1.0, "corrected": CORRECTED_BIAS_FRACTION, "ideal": 0.0}
+    for case, frac in bias_cases.items():
+        check_fraction(f"bias_cases[{case!r}]", frac)
     sign = -1.0 if options.conventions.bias_fraction < 0 else 1.0
     thr = tuple(float(x) for x in thresholds_deg)
     at = tuple(float(x) for x in at_s)
@@ -1456,12 +1466,17 @@ class Comparison:
         In the order given.
     thresholds_deg : ndarray, shape (n_thr,)
     ranking : tuple of tuple of int, one per threshold
-        Indices into budgets, the gyro that stays under the threshold longest first.
+        Indices into budgets, the gyro that stays under the threshold longest first (times
+        within TIE_RTOL keep the order given). From the closed-form times, which account for
+        saturation (the deterministic error of a clipped output is that of the clipped rate).
+    ranking_at_rest : tuple of tuple of int
+        The same for the budgets at rest.
     """
 
     budgets: tuple
     thresholds_deg: np.ndarray
     ranking: tuple
+    ranking_at_rest: tuple = ()
 
     def best(self, i: int) -> Budget:
         """The budget that stays longest under threshold i."""
@@ -1522,5 +1537,8 @@ def compare(budgets: Sequence[Budget]) -> Comparison:
             raise ValueError(f"budgets: {b.name} and {ref.name} have different thresholds")
     ranking = tuple(rank_longest([b.time_to_s[i] for b in budgets])
                     for i in range(ref.thresholds_deg.size))
+    rest = (tuple(rank_longest([b.at_rest.time_to_s[i] for b in budgets])
+                  for i in range(ref.thresholds_deg.size))
+            if all(b.at_rest is not None for b in budgets) else ())
     return Comparison(budgets=budgets, thresholds_deg=ref.thresholds_deg.copy(),
-                      ranking=ranking)
+                      ranking=ranking, ranking_at_rest=rest)

@@ -21,12 +21,19 @@ summary_rows, summary_markdown, summary_conclusion
     The closed-form summary of several gyros, rates and bias corrections; the paper's
     recommendation against it.
 comparison_rows, comparison_columns, comparison_markdown, plot_comparison
-    Several gyros side by side: one table row per gyro, the computed verdict, one figure.
+    Several gyros side by side (in motion and at rest): one table row per gyro, the computed
+    verdict, one figure.
+saturation_text
+    The headline warning of a budget whose output clips at +-range.
+Outputs
+    A run's figures and tables, written all at once at the end or not at all.
 """
 
 from __future__ import annotations
 
 import math
+import os
+from pathlib import Path
 from typing import Sequence
 
 import matplotlib.pyplot as plt
@@ -40,12 +47,13 @@ from ..sensors import accel_sensitivity_rps_per_ms2, bias_rps, scale_factor_erro
 from ..units import RAD
 from .allan import conditions_text as allan_conditions
 from .allan import draw_check, fmt, ident, log_axes
+from . import results as _results
 from .style import SOURCE_COLOURS, gyro_colour
 
 __all__ = ["SOURCE_NAMES", "PLOT_LABELS", "format_duration", "conditions_markdown",
-           "budget_rows", "budget_markdown", "plot_budget", "summary_rows", "summary_markdown",
+           "budget_rows", "budget_markdown", "saturation_text", "plot_budget", "summary_rows", "summary_markdown",
            "summary_conclusion", "comparison_rows", "comparison_columns", "comparison_markdown",
-           "plot_comparison"]
+           "plot_comparison", "Outputs"]
 
 SOURCE_NAMES = {"bias": "bias", "accel": "acceleration sensitivity",
                 "scale_factor": "scale-factor error", "noise": "white noise",
@@ -146,6 +154,17 @@ def budget_rows(b: Budget) -> list[dict]:
         add(f"time_to_{threshold_label(x)}_s", t, "s")
         add(f"time_to_{threshold_label(x)}_s_simulated", ts, "s")
     add("simulated_span_s", b.simulated_span_s, "s")
+    add("flicker_span_s", b.conventions.flicker_tau_range_s[1], "s")
+    if b.saturation is not None:
+        add("saturated", float(b.saturation.deterministic), "1 (yes) / 0 (no)")
+        add("random_part_clips", float(b.saturation.random), "1 (yes) / 0 (no)")
+    r = b.at_rest
+    if r is not None:
+        for i, h in enumerate(b.horizons_s):
+            add(f"at_rest.total.{horizon_label(h)}_closed_form", r.closed_form["total"][i], "deg")
+        for x, t in zip(b.thresholds_deg, r.time_to_s):
+            add(f"at_rest.time_to_{threshold_label(x)}_s", t, "s")
+        add("at_rest.flicker_span_s", r.options.conventions.flicker_tau_range_s[1], "s")
     return rows
 
 
@@ -173,17 +192,26 @@ def budget_markdown(b: Budget) -> str:
     zero = [s for s in SOURCES if s not in shown]
     lines = [f"**{b.name}**, omega_i = {fmt(b.rate_dps, 'g')} deg/s (roll), a_r = "
              f"{fmt(b.accel_ms2, 'g')} m/s^2; total = {COMBINE_RULES[b.rule].split(':')[0]} "
-             f"with n_sigma = {fmt(b.n_sigma, 'g')}.", "",
-             "| horizon | " + " | ".join(f"{SOURCE_NAMES[s]} CF / sim [deg]" for s in shown)
-             + " | total CF / sim [deg] | dominant (share) |",
-             "|---" * (len(shown) + 3) + "|"]
+             f"with n_sigma = {fmt(b.n_sigma, 'g')}.", ""]
+    sat = b.saturation
+    if sat is not None and sat.any:
+        lines += [saturation_text(b), ""]
+    rest = b.at_rest
+    lines += ["| horizon | " + " | ".join(f"{SOURCE_NAMES[s]} CF / sim [deg]" for s in shown)
+              + " | total CF / sim [deg] | dominant (share) |"
+              + (" total at rest CF [deg] | dominant at rest |" if rest is not None else ""),
+              "|---" * (len(shown) + 3 + (2 if rest is not None else 0)) + "|"]
     for i, h in enumerate(b.horizons_s):
         cells = [f"{_deg(b.closed_form[s][i])} / {_deg(b.simulated[s][i])}" for s in shown]
         dom = b.dominant(i)
-        lines.append(f"| {format_duration(h)} | " + " | ".join(cells)
-                     + f" | {_deg(b.closed_form['total'][i])} / {_deg(b.simulated['total'][i])}"
-                     f" | {SOURCE_NAMES[dom]} ({fmt(100 * b.shares_closed_form[dom][i], '.3g')} %)"
-                     " |")
+        row = (f"| {format_duration(h)} | " + " | ".join(cells)
+               + f" | {_deg(b.closed_form['total'][i])} / {_deg(b.simulated['total'][i])}"
+               f" | {SOURCE_NAMES[dom]} ({fmt(100 * b.shares_closed_form[dom][i], '.3g')} %) |")
+        if rest is not None:
+            rd = rest.dominant(i)
+            row += (f" {_deg(rest.closed_form['total'][i])} | {SOURCE_NAMES[rd]} "
+                    f"({fmt(100 * rest.shares[rd][i], '.3g')} %) |")
+        lines.append(row)
     lines.append("")
     lines.append("(random terms: 1-sigma; CF = closed form; sim = simulation, n/a = not "
                  "simulated" + (f"; exactly zero for this gyro: "
@@ -191,7 +219,9 @@ def budget_markdown(b: Budget) -> str:
                  + ".)")
     lines.append("")
     det_dev = []
-    for s in ("bias", "accel", "scale_factor", "deterministic"):
+    saturated = sat is not None and sat.deterministic
+    for s in (("deterministic",) if saturated else
+              ("bias", "accel", "scale_factor", "deterministic")):
         cfv, smv = b.closed_form[s], b.simulated[s]
         ok = np.isfinite(smv) & (np.abs(cfv) > 0)
         if ok.any():
@@ -200,11 +230,14 @@ def budget_markdown(b: Budget) -> str:
         if both_zero.any() and np.any(smv[both_zero] != 0):
             det_dev.append(float("inf"))
     if det_dev:
-        lines.append(f"- Deterministic sources: simulation and closed form agree to a relative "
+        lines.append(f"- Deterministic {'error (of the clipped rate)' if saturated else 'sources'}"
+                     f": simulation and closed form agree to a relative "
                      f"{fmt(max(det_dev), '.1e')} at every simulated horizon"
                      + (" (single-axis rotations commute, so the closed forms are exact)."
                         if b.conventions.disturbed_axes == (0,) else
-                        " (three disturbed axes: the closed forms are first order only)."))
+                        " (three disturbed axes: the closed forms are first order only).")
+                     + (" Each source alone is not compared: the output is clipped."
+                        if saturated else ""))
     se = 1 / math.sqrt(2 * (b.noise_runs - 1))
     for s in b.random_present:
         ok = np.isfinite(b.simulated[s]) & (b.closed_form[s] > 0)
@@ -254,15 +287,40 @@ def budget_markdown(b: Budget) -> str:
         lines.append(f"- From {format_duration(b.horizons_s[big][0])} on the accumulated error "
                      "exceeds 180 deg: reported as accumulated angle; the attitude itself is "
                      "then simply lost.")
-    lim = b.spec.range_dps
-    meas = ((b.rate_dps + (bias_rps(b.spec, b.conventions)
-                           + accel_sensitivity_rps_per_ms2(b.spec, b.conventions)
-                           * b.accel_ms2) * RAD)
-            * (1 + scale_factor_error(b.spec, b.conventions)))
-    if abs(meas) > lim:
-        lines.append(f"- The input rate is beyond the gyro's range (+-{fmt(lim, 'g')} deg/s): "
-                     "the simulation saturates, the closed form does not.")
+    if rest is not None:
+        lines.append("- **At rest** (omega_i = 0, the same a_r; closed form): the total passes "
+                     + ", ".join(f"{fmt(x, 'g')} deg after **{format_duration(t)}**"
+                                 for x, t in zip(b.thresholds_deg, rest.time_to_s))
+                     + f"; {_dominance_text(rest)}. In motion the scale factor adds "
+                     f"omega_i k = {fmt(abs(b.rate_dps * scale_factor_error(b.spec, b.conventions)), '.3g')}"
+                     " deg/s of drift.")
+    span = b.conventions.flicker_tau_range_s
+    if "bias_instability" in b.random_present:
+        lines.append(f"- Bias instability: flicker noise (flat Allan deviation) from "
+                     f"{format_duration(span[0])} to {format_duration(span[1])}, beyond the time "
+                     "to the largest threshold"
+                     + (f" (at rest {format_duration(rest.options.conventions.flicker_tau_range_s[1])})"
+                        if rest is not None else "") + ".")
     return "\n".join(lines)
+
+
+def saturation_text(b: Budget) -> str:
+    """The headline warning of a budget whose output clips at +-range ("" if it does not)."""
+    sat = b.saturation
+    if sat is None or not sat.any:
+        return ""
+    if sat.deterministic:
+        return (f"**Saturated:** the constant measured rate {fmt(sat.measured_dps, '.4g')} deg/s "
+                f"is beyond the range +-{fmt(sat.range_dps, 'g')} deg/s, so the output sits at "
+                "the range: the deterministic error, the total and the times to the thresholds "
+                "are those of the clipped rate (the simulation agrees, below); the shares of "
+                "each source alone do not apply"
+                + (", and the random part is clipped away." if sat.pinned else
+                   "; the random part clips too, its closed form is not exact."))
+    return (f"**The random part reaches the range:** the constant rate "
+            f"{fmt(sat.measured_dps, '.4g')} deg/s plus 3 standard deviations of the random terms "
+            f"reach +-{fmt(sat.range_dps, 'g')} deg/s, so some samples clip: the closed-form "
+            "random part is not exact; read the simulated values.")
 
 
 def _headroom(lo: float, hi: float, frac: float) -> tuple[float, float]:
@@ -522,6 +580,13 @@ def comparison_columns(cmp: Comparison) -> list[str]:
         cols += [f"time_to_{lab}_s", f"time_to_{lab}_s_simulated", f"rank_at_{lab}",
                  f"dominant_at_{lab}"]
     cols += [f"total_at_{horizon_label(h)}_deg" for h in b0.horizons_s]
+    if cmp.ranking_at_rest:
+        for x in cmp.thresholds_deg:
+            lab = threshold_label(x)
+            cols += [f"time_to_{lab}_s_at_rest", f"rank_at_{lab}_at_rest",
+                     f"dominant_at_{lab}_at_rest"]
+        cols += [f"total_at_{horizon_label(h)}_deg_at_rest" for h in b0.horizons_s]
+    cols += ["saturated"]
     return cols
 
 
@@ -529,6 +594,7 @@ def comparison_rows(cmp: Comparison) -> list[dict]:
     """One row per gyro (columns comparison_columns): times to each threshold, their rank,
     what dominates then, and the closed-form total at each horizon."""
     rank = [{j: r + 1 for r, j in enumerate(order)} for order in cmp.ranking]
+    rank_rest = [{j: r + 1 for r, j in enumerate(order)} for order in cmp.ranking_at_rest]
     rows = []
     for j, b in enumerate(cmp.budgets):
         row = dict(gyro=b.name, file=b.output_name, rate_dps=b.rate_dps,
@@ -541,6 +607,17 @@ def comparison_rows(cmp: Comparison) -> list[dict]:
             row[f"dominant_at_{lab}"] = _dominant_at(b, b.time_to_s[i])
         for i, h in enumerate(b.horizons_s):
             row[f"total_at_{horizon_label(h)}_deg"] = float(b.closed_form["total"][i]) + 0.0
+        if cmp.ranking_at_rest:
+            r = b.at_rest
+            for i, x in enumerate(cmp.thresholds_deg):
+                lab = threshold_label(x)
+                row[f"time_to_{lab}_s_at_rest"] = float(r.time_to_s[i])
+                row[f"rank_at_{lab}_at_rest"] = rank_rest[i][j]
+                row[f"dominant_at_{lab}_at_rest"] = _dominant_at(r, r.time_to_s[i])
+            for i, h in enumerate(b.horizons_s):
+                row[f"total_at_{horizon_label(h)}_deg_at_rest"] = \
+                    float(r.closed_form["total"][i]) + 0.0
+        row["saturated"] = int(b.saturation is not None and b.saturation.deterministic)
         rows.append(row)
     return rows
 
@@ -548,17 +625,33 @@ def comparison_rows(cmp: Comparison) -> list[dict]:
 def comparison_markdown(cmp: Comparison) -> str:
     """The side-by-side table and the computed verdict, as Markdown."""
     b0 = cmp.budgets[0]
-    head = (["gyro", "file"] + [f"time to {fmt(x, 'g')} deg" for x in cmp.thresholds_deg]
-            + [f"total after {format_duration(h)} [deg]" for h in b0.horizons_s]
-            + [f"dominant at {fmt(cmp.thresholds_deg[-1], 'g')} deg"])
+    rest = bool(cmp.ranking_at_rest)
+    head = (["gyro", "file"]
+            + [f"time to {fmt(x, 'g')} deg in motion / at rest" if rest else
+               f"time to {fmt(x, 'g')} deg" for x in cmp.thresholds_deg]
+            + [f"total after {format_duration(h)} [deg]"
+               + (" in motion / at rest" if rest else "") for h in b0.horizons_s]
+            + [f"dominant at {fmt(cmp.thresholds_deg[-1], 'g')} deg"
+               + (" in motion / at rest" if rest else "")])
     lines = ["| " + " | ".join(head) + " |", "|---" * len(head) + "|"]
     for b in cmp.budgets:
+        r = b.at_rest
+
+        def both(a, z):
+            return f"{a} / {z}" if rest else a
         lines.append("| " + " | ".join(
-            [b.name, f"`{b.output_name}`"]
-            + [f"**{format_duration(t)}**" for t in b.time_to_s]
-            + [fmt(v, ".3g") for v in b.closed_form["total"]]
-            + [SOURCE_NAMES[_dominant_at(b, b.time_to_s[-1])]]) + " |")
+            [b.name + (" (saturated)" if b.saturation is not None and b.saturation.deterministic
+                       else ""), f"`{b.output_name}`"]
+            + [both(f"**{format_duration(t)}**", format_duration(r.time_to_s[i]) if rest else "")
+               for i, t in enumerate(b.time_to_s)]
+            + [both(fmt(v, ".3g"), fmt(r.closed_form["total"][i], ".3g") if rest else "")
+               for i, v in enumerate(b.closed_form["total"])]
+            + [both(SOURCE_NAMES[_dominant_at(b, b.time_to_s[-1])],
+                    SOURCE_NAMES[_dominant_at(r, r.time_to_s[-1])] if rest else "")]) + " |")
     lines.append("")
+    for b in cmp.budgets:
+        if b.saturation is not None and b.saturation.any:
+            lines.append(f"- {b.name}: {saturation_text(b)}")
     for i, x in enumerate(cmp.thresholds_deg):
         order = [cmp.budgets[j] for j in cmp.ranking[i]]
         best, worst = order[0], order[-1]
@@ -572,6 +665,14 @@ def comparison_markdown(cmp: Comparison) -> str:
                 + ", ".join(f"{b.name} {format_duration(b.time_to_s[i])}" for b in order[1:])
                 + (f"; the {best.name} lasts {fmt(ratio, '.3g')} x as long as the {worst.name}"
                    if np.isfinite(ratio) else "") + ".")
+    for i, x in enumerate(cmp.thresholds_deg if rest else ()):
+        order = [cmp.budgets[j] for j in cmp.ranking_at_rest[i]]
+        if len(order) > 1:
+            lines.append(f"- At rest, under {fmt(x, 'g')} deg the longest is the "
+                         f"**{order[0].name}** ({format_duration(order[0].at_rest.time_to_s[i])}"
+                         f", limited by its {SOURCE_NAMES[_dominant_at(order[0].at_rest, order[0].at_rest.time_to_s[i])]}"
+                         "), then " + ", ".join(f"{b.name} {format_duration(b.at_rest.time_to_s[i])}"
+                                                for b in order[1:]) + ".")
     lines.append(f"- Conditions shared by every gyro: omega_i = {fmt(b0.rate_dps, 'g')} deg/s, "
                  f"a_r = {fmt(b0.accel_ms2, 'g')} m/s^2, total = {b0.rule} with n_sigma = "
                  f"{fmt(b0.n_sigma, 'g')} (closed form; the simulated crossing times are in the "
@@ -602,6 +703,11 @@ def plot_comparison(cmp: Comparison, title: str | None = None):
         ax.plot(c["t_s"], c["total"], color=col, lw=2.0,
                 label=f"{b.name} ({b.output_name})")
         y_all.append(c["total"][c["total"] > 0])
+        if b.at_rest is not None:
+            rc = b.at_rest.curves
+            ax.plot(rc["t_s"], rc["total"], color=col, lw=1.3, ls="--")
+            y_all.append(rc["total"][rc["total"] > 0])
+            t_hi = max(t_hi, rc["t_s"][-1])
         for i, (thr, tt) in enumerate(zip(b.thresholds_deg, b.time_to_s)):
             if np.isfinite(tt):
                 ax.plot([tt], [thr], markers[i % len(markers)], color=col, mec="black", ms=6,
@@ -619,22 +725,32 @@ def plot_comparison(cmp: Comparison, title: str | None = None):
     _time_marks(ax, np.array([t_lo, t_hi]))
     ax.set_xlabel("time [s]")
     ax.set_ylabel("|roll error| [deg], closed-form total")
-    ax.set_title("total error vs time; markers: the times to each threshold", loc="left")
+    rest = bool(cmp.ranking_at_rest)
+    ax.set_title("total error vs time" + (" in motion (solid) and at rest (dashed)" if rest
+                                          else "") + "; markers: the times to each threshold",
+                 loc="left", fontsize=9)
     ax.legend(loc="upper left", fontsize=7.5)
 
     n = len(cmp.budgets)
-    h = 0.8 / n
-    finite = [t for b in cmp.budgets for t in b.time_to_s if np.isfinite(t) and t > 0]
+    sides = ("in motion", "at rest") if rest else ("in motion",)
+    h = 0.8 / (n * len(sides))
+    times = {(j, side): (b.time_to_s if side == "in motion" else b.at_rest.time_to_s)
+             for j, b in enumerate(cmp.budgets) for side in sides}
+    finite = [t for v in times.values() for t in v if np.isfinite(t) and t > 0]
     right = max(finite) * 20 if finite else 10.0
     for j, b in enumerate(cmp.budgets):
         col = gyro_colour(b.name, j)
-        for i, tt in enumerate(b.time_to_s):
-            yv = i - 0.4 + (j + 0.5) * h
-            val = tt if np.isfinite(tt) else right
-            ax2.barh(yv, val, height=h * 0.9, color=col if np.isfinite(tt) else "white",
-                     edgecolor=col, hatch=None if np.isfinite(tt) else "////", zorder=3)
-            ax2.annotate(format_duration(tt), (val, yv), xytext=(3, 0),
-                         textcoords="offset points", va="center", fontsize=7.5)
+        for k, side in enumerate(sides):
+            for i, tt in enumerate(times[(j, side)]):
+                yv = i - 0.4 + (j * len(sides) + k + 0.5) * h
+                val = tt if np.isfinite(tt) else right
+                filled = np.isfinite(tt) and side == "in motion"
+                ax2.barh(yv, val, height=h * 0.9, color=col if filled else "white",
+                         edgecolor=col, hatch=None if filled else
+                         ("////" if not np.isfinite(tt) else ".."), zorder=3)
+                ax2.annotate(format_duration(tt) + ("" if side == "in motion" else " (rest)"),
+                             (val, yv), xytext=(3, 0), textcoords="offset points", va="center",
+                             fontsize=7)
     log_axes(ax2, y=False)
     if finite:
         ax2.set_xlim(min(finite) / 5, right * 10)
@@ -642,7 +758,8 @@ def plot_comparison(cmp: Comparison, title: str | None = None):
                    [f"to {fmt(x, 'g')} deg" for x in cmp.thresholds_deg])
     ax2.invert_yaxis()
     ax2.set_xlabel("time until the total reaches the threshold [s]")
-    ax2.set_title("time to each threshold (longer is better)", loc="left")
+    ax2.set_title("time to each threshold (longer is better)"
+                  + ("; dotted: at rest" if rest else ""), loc="left", fontsize=9)
     ax2.grid(axis="y", visible=False)
     _time_marks(ax2, np.array(ax2.get_xlim()))
     b0 = cmp.budgets[0]
@@ -650,3 +767,62 @@ def plot_comparison(cmp: Comparison, title: str | None = None):
                            f"$a_r$ = {fmt(b0.accel_ms2, 'g')} m/s$^2$, total = {b0.rule}"))
     fig.subplots_adjust(left=0.06, right=0.97, bottom=0.1, top=0.89, wspace=0.2)
     return fig
+
+
+# --------------------------------------------------------------------------- outputs
+
+class Outputs:
+    """A run's files, written all together or not at all.
+
+    Each figure is rendered at once (PNG and SVG in memory, as style.savefig writes them:
+    without volatile metadata) and closed; tables are kept as rows. commit() writes every file
+    under a temporary name beside its destination and only then renames them all into place;
+    if anything fails on the way, the temporary files are removed and no output is touched. A
+    notebook that stops with an error before commit() therefore leaves nothing behind.
+    """
+
+    def __init__(self):
+        self._files = {}
+        self._tables = {}
+
+    def figure(self, stem: "str | Path", fig) -> bytes:
+        """Render ``fig`` for stem.png and stem.svg (written on commit); returns the PNG bytes."""
+        import io
+        for ext, meta in (("png", {"Software": None}), ("svg", {"Date": None, "Creator": None})):
+            buf = io.BytesIO()
+            fig.savefig(buf, format=ext, metadata=meta)
+            self._files[f"{stem}.{ext}"] = buf.getvalue()
+        plt.close(fig)
+        return self._files[f"{stem}.png"]
+
+    def table(self, path: "str | Path", rows, columns) -> None:
+        """Write rows (report.results.write_table) to path on commit."""
+        self._tables[str(path)] = (rows, columns)
+
+    @property
+    def paths(self) -> list:
+        """Every file commit() writes."""
+        return list(self._files) + list(self._tables)
+
+    def commit(self) -> list:
+        """Write every file; returns their paths. On an error nothing is left behind."""
+        tag = f".part-{os.getpid()}"
+        staged = []
+        try:
+            for path, data in self._files.items():
+                final = Path(path)
+                final.parent.mkdir(parents=True, exist_ok=True)
+                tmp = final.with_name(final.name + tag)
+                tmp.write_bytes(data)
+                staged.append((tmp, final))
+            for path, (rows, columns) in self._tables.items():
+                final = Path(path)
+                tmp = final.with_name(final.name + tag)
+                staged.append((_results.write_table(tmp, rows, columns), final))
+            for tmp, final in staged:
+                os.replace(tmp, final)
+        finally:
+            for tmp, _ in staged:
+                if tmp.exists():
+                    tmp.unlink()
+        return [str(final) for _, final in staged]
