@@ -24,6 +24,7 @@ from gyro_attitude.report import budget as report_budget
 from gyro_attitude.report import results
 from gyro_attitude.sensors import get_gyro
 from gyro_attitude.units import G0
+from numpy.testing import assert_allclose
 
 ROOT = Path(__file__).resolve().parents[1]
 FS = 200.0          # updates every 4 / 200 = 0.02 s: 1, 10 and 60 s are on the grid
@@ -558,3 +559,77 @@ def test_bias_instability_stays_flicker_noise_up_to_the_largest_threshold():
     assert fixed > 10 * t1
     # a gyro without bias instability keeps the conventions as they are
     assert budget.run_options("FOG", 0.0, 10.0, options=opts) == opts
+
+
+def test_make_budget_that_fails_leaves_nothing(tmp_path):
+    # a bad parameter noticed only after the budgets are computed used to leave the figures;
+    # now every file is written in the last cell, and the error names the parameter
+    out = tmp_path / "out"
+    r = subprocess.run(["make", "-s", "-C", str(ROOT), "-o", ".venv/.installed", "budget",
+                        "GYRO=tactical_fog", f"BUDGET_DIR={out}",
+                        "BUDGET_PARAMS=-p simulate_max_s 0 -p corrected_bias_fraction 2"],
+                       capture_output=True, text=True, timeout=240)
+    assert r.returncode != 0
+    assert "corrected_bias_fraction: must be a fraction in [0, 1]" in r.stdout + r.stderr
+    assert sorted(p for p in out.rglob("*") if p.is_file()) == []
+    # and so does an error in the last step: no file is renamed into place
+    outputs = report_budget.Outputs()
+    import matplotlib.pyplot as plt
+    outputs.figure(tmp_path / "fig", plt.figure())
+    outputs.table(tmp_path / "no-such-dir-\0" / "t.csv", [dict(a=1)], ["a"])
+    with pytest.raises(ValueError):
+        outputs.commit()
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["out"]
+
+
+# --------------------------------------------------------------------------- saturation
+
+def test_saturated_output_reaches_the_headline():
+    # a 5 deg/s range under a 10 deg/s roll: the output sits at 5 deg/s, so the roll error grows
+    # at 5 deg/s and passes 1 deg after about 0.2 s, not after minutes as the unclipped closed
+    # form says
+    spec = dataclasses.replace(get_gyro("FOG"), range_dps=5.0)
+    b = budget.error_budget(spec, 10.0, 10.0, [0.1, 0.2, 0.4], options=OPTS, simulate_max_s=0.4,
+                            noise_fs_max_s=0.4, n_noise_runs=20, long_fs_hz=None)
+    assert b.saturation.deterministic and b.saturation.pinned
+    assert_allclose(b.closed_form["deterministic"], 5.0 * np.array([0.1, 0.2, 0.4]), rtol=1e-12)
+    # the closed form of the clipped rate is the simulation's, and so are the crossing times
+    np.testing.assert_allclose(b.simulated["deterministic"], b.closed_form["deterministic"],
+                               rtol=1e-9)
+    assert_allclose(b.time_to_s, [0.02, 0.2], rtol=1e-9)   # pinned: no random part left
+    assert_allclose(b.time_to_s_simulated, b.time_to_s, rtol=1e-6)
+    text = report_budget.budget_markdown(b)
+    assert text.splitlines()[2].startswith("**Saturated:**")
+    unclipped = budget.crossing_time_s(dataclasses.replace(spec, range_dps=150.0), 10.0, 10.0,
+                                       [1.0], options=OPTS)[0]
+    assert unclipped > 100 * b.time_to_s[1]
+    # the ranking uses the clipped times: the saturated FOG comes last
+    fog = budget.error_budget("FOG", 10.0, 10.0, [0.1, 0.2, 0.4], options=OPTS,
+                              simulate_max_s=0.0)
+    cmp = budget.compare([b, fog])
+    assert cmp.ranking == ((1, 0), (1, 0))
+    assert "(saturated)" in report_budget.comparison_markdown(cmp)
+    # at the range itself (to float noise) clipping changes nothing: not saturated
+    k = spec.scale_factor_error_pct / 100
+    at = dataclasses.replace(spec, bias_pct_span=0.0, bias_dps=0.01,
+                             range_dps=(10.0 + 0.01) * (1 + k))
+    for rel in (-1e-12, 0.0, 1e-12):
+        s = budget.saturation(at, 10.0 * (1 + rel), 0.0, OPTS)
+        assert abs(s.measured_dps / at.range_dps - 1) < 1e-11
+        assert not s.deterministic
+    assert budget.saturation(at, 10.0 * (1 + 1e-6), 0.0, OPTS).deterministic
+
+
+# --------------------------------------------------------------------------- float noise
+
+@pytest.mark.parametrize("rel", [-1e-12, 1e-12])
+def test_rankings_and_dominance_do_not_flip_on_float_noise(rel):
+    assert budget.rank_longest([100.0, 100.0 * (1 + rel), 50.0]) == (0, 1, 2)
+    assert budget.rank_longest([100.0 * (1 + rel), 100.0, 50.0]) == (0, 1, 2)
+    assert budget.rank_longest([1.0, 2.0, math.inf]) == (2, 1, 0)
+    shares = {s: 0.0 for s in budget.SOURCES}
+    shares.update(bias=0.5, scale_factor=0.5 * (1 + rel))
+    assert budget.dominant_source(shares) == "bias"
+    shares.update(scale_factor=0.5 * (1 + 1e-6))
+    assert budget.dominant_source(shares) == "scale_factor"
+    assert budget.dominant_source({s: math.nan for s in budget.SOURCES}) == "none"
