@@ -110,9 +110,16 @@ def test_three_terms_read_back_within_their_tolerances(three_terms):
         assert r.visible, term
         assert r.expected == pytest.approx(r.datasheet, rel=1e-15)   # scale factor off
         assert abs(r.rel_error) <= r.tolerance, (term, r.rel_error, r.tolerance)
-    # tighter than a factor of 2 on every term, so the check is informative
-    assert max(r.tolerance for r in c.terms.values()) < 0.6
-    assert c.max_abs_z < 4.5
+    # the record is long enough for every term to be checked (tolerance <= 15 %)
+    assert max(r.tolerance for r in c.terms.values()) <= allan.TARGET_TOLERANCE
+    assert all(r.checked for r in c.terms.values()) and c.unchecked == ()
+    # every ADEV point from 20 samples on within 4.5 sigma of the model; at the shortest taus
+    # the continuous-time shape of the Gauss-Markov terms with correlation times below a few
+    # samples (0.01 s, 0.1 s at 20 Hz) does not describe the sampled record, and the 2e6-sample
+    # record is precise enough there to show it
+    z = ((2 * np.log(c.curve.adev_dps / c.model_adev_dps) - allan.ln_avar_offset(c.curve.edf))
+         / allan.ln_avar_sd(c.curve.edf))
+    assert np.max(np.abs(z[c.curve.taus_s >= 20 / c.options.fs_hz])) < 4.5
     # the record is the one record_for derives (1 Hz or more, tau = 1 s on the grid)
     assert (c.duration_s, c.options.fs_hz) == allan.record_for(THREE_TERMS, FAST_FLICKER)
 
@@ -133,15 +140,43 @@ def test_shipped_datasheets_read_back(shipped, gyro):
     assert c.within_tolerance
 
 
-def test_the_navigation_rlg_floor_is_not_shown(shipped):
-    # its 0.664 B_f = 3.7e-7 deg/s lies below N / sqrt(tau) up to tau = (N / 0.664 B_f)^2 =
-    # 8,100 s, past the flat range (1-1000 s): the ADEV never shows the bias instability
+def test_the_navigation_rlg_floor_shows_but_cannot_be_checked(shipped):
+    # its Allan floor 0.002 deg/h (as printed) lies below N / sqrt(tau) up to tau =
+    # (N / floor)^2 = 3,600 s; the record shows it (flicker noise over every tau of the record)
     spec = resolve_gyro("navigation_rlg")
-    cross = (spec.noise_density_dps_per_rtHz
-             / (allan.BIAS_INSTABILITY_FACTOR * spec.bias_instability_dps)) ** 2
-    assert cross == pytest.approx(8100, rel=0.01)
-    r = shipped["navigation_rlg"].terms["bias_instability"]
-    assert not r.visible and r.max_share < 0.2
+    floor = allan.BIAS_INSTABILITY_FACTOR * spec.bias_instability_dps
+    assert floor == pytest.approx(0.002 / 3600, rel=1e-12)
+    cross = (spec.noise_density_dps_per_rtHz / floor) ** 2
+    assert cross == pytest.approx(3600, rel=1e-9)
+    c = shipped["navigation_rlg"]
+    r = c.terms["bias_instability"]
+    assert r.visible and r.max_share > allan.VISIBLE_SHARE
+    # but even the longest record allowed (2e6 samples) could not read it to 15 %: so it is
+    # said plainly that this record cannot check it, not skipped
+    longest = allan.predicted_tolerances(spec, 2e6, 1.0, allan.record_conventions(
+        spec, Conventions(), 2e6))
+    assert longest["bias_instability"] > allan.TARGET_TOLERANCE
+    assert not r.checked and r.tolerance > allan.TARGET_TOLERANCE
+    assert "tolerance at this record length" in r.why_unchecked
+    assert c.unchecked == ("bias_instability",)
+
+
+def test_predicted_tolerance_is_the_realised_one(shipped):
+    # the bound is computed before the record from its edf and the model; the check's own
+    # bound uses the fitted coefficients, so they differ at first order in the read-back error
+    for g, c in shipped.items():
+        pred = allan.predicted_tolerances(g, c.duration_s, c.options.fs_hz,
+                                          c.options.conventions)
+        for term, r in c.terms.items():
+            if r.checked:       # a term read to 15 %: the two agree to a fraction of that
+                assert pred[term] == pytest.approx(r.tolerance, rel=0.25), (g, term)
+
+
+@pytest.mark.parametrize("gyro", ["consumer_mems", "tactical_fog"])
+def test_record_for_reaches_the_target_tolerance(shipped, gyro):
+    # the floor read to 15 % or better: a tolerance that checks something
+    r = shipped[gyro].terms["bias_instability"]
+    assert r.checked and r.tolerance <= allan.TARGET_TOLERANCE
 
 
 def test_fit_recovers_exact_model_coefficients():
@@ -208,13 +243,25 @@ def test_record_for_white_noise_and_rate_random_walk():
     # four times that (grid of 100 taus per decade: within 2.3 %)
     spec = dataclasses.replace(get_gyro("FOG"), rate_random_walk_dps_per_rts=1e-4)
     tau_c = math.sqrt(3.0) * spec.noise_density_dps_per_rtHz / 1e-4
+    # and then doubled until K's tolerance is 15 % at most: the first length that gets there
     duration, fs = allan.record_for(spec)
-    assert duration == pytest.approx(4 * 10 ** 1.5 * tau_c, rel=0.025)
-    assert fs == 100.0 and duration * fs <= 2_000_000
+    shown = 4 * 10 ** 1.5 * tau_c
+    doublings = math.log2(duration / shown)
+    assert abs(doublings - round(doublings)) < 0.05 and round(doublings) >= 1
+    assert duration * fs <= 2_000_000
+    tol = allan.predicted_tolerances(spec, duration, fs)["rate_random_walk"]
+    assert tol <= allan.TARGET_TOLERANCE
+    half, fs_half = duration / 2, min(100.0, 2e6 / (duration / 2))
+    assert allan.predicted_tolerances(spec, half, 100.0 if half * 100 <= 2e6 else fs)[
+        "rate_random_walk"] > allan.TARGET_TOLERANCE
     # a long record drops the rate but not below 1 Hz (tau = 1 s stays on the grid)
+    d2, fs2 = allan.record_for(spec, max_samples=10_000, target_tolerance=10.0)
+    assert fs2 == 1.0 and d2 == 10_000.0
+    # a term that even the longest record allowed could not check does not lengthen it
     slow = dataclasses.replace(spec, rate_random_walk_dps_per_rts=1e-7)
-    d2, fs2 = allan.record_for(slow, max_samples=100_000)
-    assert fs2 == 1.0 and d2 == 100_000.0
+    assert allan.predicted_tolerances(slow, 1e5, 1.0)["rate_random_walk"] > 0.15 or np.isnan(
+        allan.predicted_tolerances(slow, 1e5, 1.0)["rate_random_walk"])
+    assert allan.record_for(slow, max_samples=100_000) == (3600.0, 20.0)
 
 
 def test_convention_factor_sqrt_half_fs_reads_back_n_over_sqrt2():
@@ -310,17 +357,22 @@ def test_rows_and_markdown(checks, shipped):
             assert f"allan.{g}.{what}" in q
     assert q["allan.mems.noise_density_datasheet"] == 0.0035
     assert q["allan.tactical_fog.rate_random_walk_within_tolerance"] == 1.0
-    assert np.isnan(q["allan.navigation_rlg.bias_instability_readback"])
+    assert q["allan.tactical_fog.rate_random_walk_checked"] == 0.0
+    assert q["allan.navigation_rlg.bias_instability_checked"] == 0.0
+    assert q["allan.consumer_mems.bias_instability_checked"] == 1.0
     assert "allan.mems.bias_floor_reference" not in q       # nothing derived from the bias
     assert all(math.copysign(1.0, v) > 0 for v in q.values() if v == 0)
     text = report_allan.check_markdown(all_checks)
     r = checks["laser"].terms["angle_random_walk"]
     assert f"{r.readback:.4g}" in text
-    assert "outside" not in text and "**not shown**" in text
+    assert "outside" not in text and "this record cannot check it" in text
+    assert "**Not checked by these records:** K of the tactical FOG" in text
     assert "B_f of the navigation RLG" in text
     assert not NEGATIVE_ZERO.search(text)
     assert "invisible to the Allan deviation" in text
-    assert "tactical FOG: 1.452e+06 s at 1 Hz" in report_allan.conditions_text(all_checks)
+    c = shipped["tactical_fog"]
+    assert (f"tactical FOG: {c.duration_s:.4g} s at {c.options.fs_hz:g} Hz"
+            in report_allan.conditions_text(all_checks))
 
 
 def test_plot_adev(checks, shipped):

@@ -61,8 +61,10 @@ AdevCurve, overlapping_adev
 expected_coefficients, term_avar_shapes, model_adev_dps, dominant_alphas, term_shares
     What the datasheet says each term is; the terms' Allan-variance shapes; their sum; the
     noise type and each term's share at each tau.
-VISIBLE_SHARE, record_for
-    When a term counts as shown; a record length and rate that show every term that can be.
+VISIBLE_SHARE, TARGET_TOLERANCE, record_for, record_conventions, predicted_tolerances
+    When a term counts as shown, and as checked; a record length and rate that show every term
+    that can be, each with a tolerance of at most TARGET_TOLERANCE; the bias instability
+    flicker noise over the whole record; the tolerances a record will give, before it is made.
 ln_avar_offset, ln_avar_sd
     Mean offset and standard deviation of ln(estimated AVAR) for nu degrees of freedom.
 TermFit, fit_terms
@@ -111,7 +113,8 @@ __all__ = [
     "BIAS_INSTABILITY_FACTOR", "ONE_SIGMA_CI", "THREE_SIGMA_CI", "ARW_TAU_RANGE_S",
     "DEFAULT_SOURCES", "stationary_output", "log_taus", "AdevCurve", "overlapping_adev",
     "expected_coefficients", "term_avar_shapes", "model_adev_dps", "dominant_alphas",
-    "term_shares", "VISIBLE_SHARE", "record_for",
+    "term_shares", "VISIBLE_SHARE", "TARGET_TOLERANCE", "record_for", "record_conventions",
+    "predicted_tolerances",
     "ln_avar_offset", "ln_avar_sd", "TermFit", "fit_terms", "adev_slope", "slope_sigma_bound",
     "convention_factor", "BiasInvisibility", "bias_invisibility", "TermReadback", "GyroCheck",
     "check_gyro",
@@ -141,6 +144,10 @@ ARW_TAU_RANGE_S = (0.1, 10.0)
 DEFAULT_SOURCES = ErrorSources.only("bias", "noise", "rate_random_walk", "bias_instability")
 # A term is shown by the ADEV where it carries most of the Allan variance.
 VISIBLE_SHARE = 0.5
+# A read-back checks something only if its tolerance (3 x the bound on its relative std) is at
+# most this: record_for lengthens the record until every term the ADEV shows gets there, or
+# the sample budget runs out; a term left looser is reported as not checkable at that length.
+TARGET_TOLERANCE = 0.15
 # Stable32's "stop ratio" for the overlapping ADEV: the longest tau is a quarter of the record.
 _MAX_FRACTION = 0.25
 # The multi-term fit starts at 10 samples (or 0.1 s if longer): below that the sampled
@@ -517,6 +524,68 @@ def term_shares(shapes: Mapping[str, np.ndarray],
     return {t: v / total for t, v in parts.items()}
 
 
+def _decade_up(t: float) -> float:
+    return 10.0 ** math.ceil(math.log10(t) - 1e-9)
+
+
+def record_conventions(gyro: "str | GyroSpec | Mapping", conventions: Conventions,
+                       duration_s: float) -> Conventions:
+    """conventions with the bias instability flicker noise over every tau a record shows.
+
+    The Gauss-Markov span (Conventions.flicker_tau_range_s) is extended to the decade at or
+    above the record's length, so that the Allan floor the datasheet prints is there at every
+    averaging time of the record (as the budget extends it to its longest horizon); unchanged
+    for a gyro without bias instability or a span already that long.
+    """
+    spec = resolve_gyro(gyro)
+    if not spec.bias_instability_dps:
+        return conventions
+    lo, hi = conventions.flicker_tau_range_s
+    return conventions.replace(flicker_tau_range_s=(lo, max(hi, _decade_up(duration_s))))
+
+
+def _visible_terms(shapes: Mapping[str, np.ndarray], expected: Mapping[str, float],
+                   sel: np.ndarray) -> tuple:
+    """(largest share of each term over the window, the terms that show there)."""
+    share = {t: float(np.max(v[sel])) for t, v in term_shares(shapes, expected).items()}
+    visible = [t for t in expected if share[t] > VISIBLE_SHARE] or [max(share, key=share.get)]
+    return share, visible
+
+
+def predicted_tolerances(gyro: "str | GyroSpec | Mapping", duration_s: float, fs_hz: float,
+                         conventions: Conventions = Conventions(),
+                         sources: ErrorSources = DEFAULT_SOURCES, tau_range_s=None) -> dict:
+    """The tolerance each read-back of check_gyro would get from a record, before recording it.
+
+    The fit's bound depends only on the averaging times, their edf (Greenhall, from the
+    record's length and the model's noise types) and the term shapes, not on the data: the fit
+    is run on the model's own ADEV with the edf the record will have.
+
+    Returns
+    -------
+    dict term -> tolerance (3 x the bound on the relative std), nan for a term the record's
+    ADEV does not show (max share <= VISIBLE_SHARE in the fit window).
+    """
+    spec = resolve_gyro(gyro)
+    expected = expected_coefficients(spec, fs_hz, conventions, sources)
+    if not expected:
+        return {}
+    n = int(round(duration_s * fs_hz))
+    taus = log_taus(n / fs_hz, fs_hz)
+    shapes = term_avar_shapes(spec, taus, list(expected), conventions)
+    alphas = dominant_alphas(shapes, expected)
+    m = _averaging_factors(taus, fs_hz, n)
+    edf = np.array([_edf(int(a), int(mj), n + 1) for a, mj in zip(alphas, m)], dtype=float)
+    window = _default_window(expected, taus, fs_hz) if tau_range_s is None else tau_range_s
+    sel = _window(taus, window, 1)[0]
+    _, visible = _visible_terms(shapes, expected, sel)
+    fit = fit_terms(taus, model_adev_dps(shapes, expected), edf,
+                    {t: shapes[t] for t in visible}, window,
+                    held={t: (expected[t], shapes[t]) for t in expected if t not in visible})
+    return {t: (3.0 * fit.rel_sigma_bound[t] if t in visible else float("nan"))
+            for t in expected}
+
+
 _FS_LADDER_HZ = tuple(m * 10.0 ** k for k in range(0, 3) for m in (1.0, 2.0, 5.0))
 # the rate random walk is shown over 1.5 decades of its +1/2 slope
 _RRW_DECADES_FACTOR = 10.0 ** 1.5
@@ -524,18 +593,23 @@ _RRW_DECADES_FACTOR = 10.0 ** 1.5
 
 def record_for(gyro: "str | GyroSpec | Mapping", conventions: Conventions = Conventions(),
                sources: ErrorSources = DEFAULT_SOURCES, max_samples: int = 2_000_000,
-               min_duration_s: float = 3600.0, max_fs_hz: float = 100.0) -> tuple:
+               min_duration_s: float = 3600.0, max_fs_hz: float = 100.0,
+               target_tolerance: float = TARGET_TOLERANCE) -> tuple:
     """Length and sample rate of a record at rest whose ADEV shows every term it can.
 
     From the expected model (expected_coefficients, term_avar_shapes on 1e-2 .. 1e9 s): the
     longest averaging time needed is one decade above 1 s for white noise, the top of
     conventions.flicker_tau_range_s (or ten times the first tau at which it dominates, if
     later) for a bias instability that dominates somewhere, and 10^1.5 = 32 times the first tau
-    at which the rate random walk dominates (1.5 decades of its +1/2 slope). The record is four
+    at which the rate random walk dominates (1.5 decades of its +1/2 slope; only if the longest
+    record allowed would check it, tolerance <= target_tolerance). The record is four
     times that (the longest tau is a quarter of it), at least ``min_duration_s``, at the
-    highest rate of the 1-2-5 ladder from 1 Hz (so that tau = 1 s is on the grid) up to
+    highest rate of the 1-2-5 ladder from 1 Hz (so that tau = 1 s is on the grid; with a bias
+    instability from 2 / tau_min of its span) up to
     ``max_fs_hz`` that keeps it within ``max_samples`` (the record is cut to max_samples at
-    1 Hz if it must be).
+    1 Hz if it must be). Then the record is doubled until every term it shows gets a
+    tolerance of at most ``target_tolerance`` (predicted_tolerances), or the samples run out.
+    The bias instability is flicker noise over every tau of the record (record_conventions).
 
     Returns
     -------
@@ -546,12 +620,43 @@ def record_for(gyro: "str | GyroSpec | Mapping", conventions: Conventions = Conv
     check_positive("min_duration_s", min_duration_s)
     check_positive("max_fs_hz", max_fs_hz)
     coefs = expected_coefficients(spec, max_fs_hz, conventions, sources)
+
+    # at least 1 Hz, so that tau = 1 s (where N is read) is an averaging time of the curve;
+    # with a bias instability at least two samples per tau_min of its span, whose shortest
+    # Gauss-Markov term (tau_min / 10) the continuous-time ADEV shape then still describes
+    fs_min = 1.0
+    if spec.bias_instability_dps:
+        fs_min = max(fs_min, 2.0 / conventions.flicker_tau_range_s[0])
+    fs_min = min(f for f in _FS_LADDER_HZ + (max_fs_hz,) if f >= min(fs_min, max_fs_hz))
+
+    def record(duration):
+        fits = [f for f in _FS_LADDER_HZ
+                if fs_min <= f <= max_fs_hz and duration * f <= max_samples]
+        fs = max(fits) if fits else fs_min
+        return min(int(math.ceil(duration * fs)), max_samples) / fs, fs
+
+    def tolerances(duration, fs):
+        return predicted_tolerances(spec, duration, fs,
+                                    record_conventions(spec, conventions, duration), sources)
+
+    # only the terms that the longest record allowed could check drive the length; the others
+    # are reported as not checkable (a longer record would cost without checking them)
+    driving = []
+    if coefs:
+        longest = tolerances(*record(float(max_samples)))
+        driving = [t for t, v in longest.items() if v <= target_tolerance]
     tau_hi = ARW_TAU_RANGE_S[1]
     if coefs:
         taus = np.geomspace(1e-2, 1e9, 1101)
-        shapes = term_avar_shapes(spec, taus, list(coefs), conventions)
+        # where each term dominates, with the bias instability flicker noise at every tau
+        shapes = term_avar_shapes(spec, taus, list(coefs),
+                                  record_conventions(spec, conventions, taus[-1]))
         share = term_shares(shapes, coefs)
         for term in coefs:
+            # the floor is shown wherever it dominates; the rate random walk's slope only if
+            # the record can check it
+            if term == "rate_random_walk" and term not in driving:
+                continue
             dom = np.nonzero(share[term] > VISIBLE_SHARE)[0]
             if term == "angle_random_walk" or dom.size == 0:
                 continue
@@ -560,12 +665,13 @@ def record_for(gyro: "str | GyroSpec | Mapping", conventions: Conventions = Conv
                 tau_hi = max(tau_hi, conventions.flicker_tau_range_s[1], 10.0 * first)
             else:
                 tau_hi = max(tau_hi, _RRW_DECADES_FACTOR * first)
-    duration = max(float(min_duration_s), tau_hi / _MAX_FRACTION)
-    # at least 1 Hz, so that tau = 1 s (where N is read) is an averaging time of the curve
-    fits = [f for f in _FS_LADDER_HZ if 1.0 <= f <= max_fs_hz and duration * f <= max_samples]
-    fs = max(fits) if fits else 1.0
-    n = min(int(math.ceil(duration * fs)), max_samples)
-    return float(n / fs), float(fs)
+    duration, fs = record(max(float(min_duration_s), tau_hi / _MAX_FRACTION))
+    while driving and duration * fs < max_samples:
+        tol = tolerances(duration, fs)
+        if all(tol[t] <= target_tolerance for t in driving):   # nan (not shown yet): longer
+            break
+        duration, fs = record(2.0 * duration)
+    return float(duration), float(fs)
 
 
 def ln_avar_offset(edf) -> np.ndarray:
@@ -948,6 +1054,23 @@ class TermReadback:
     max_share: float = 1.0
 
     @property
+    def checked(self) -> bool:
+        """Shown, and read back with a tolerance of at most TARGET_TOLERANCE: the read-back
+        checks the term. Otherwise it cannot be checked with this record (see why_unchecked)."""
+        return bool(self.visible and self.tolerance <= TARGET_TOLERANCE)
+
+    @property
+    def why_unchecked(self) -> str:
+        """"" for a checked term; else why this record cannot check it."""
+        if not self.visible:
+            return (f"the ADEV does not show it (at most {100 * self.max_share:.0f} % of the "
+                    "Allan variance in the fit window)")
+        if not self.checked:
+            return (f"its tolerance at this record length is {100 * self.tolerance:.0f} %, "
+                    f"above {100 * TARGET_TOLERANCE:.0f} %")
+        return ""
+
+    @property
     def within_tolerance(self) -> bool:
         """|rel_error| <= tolerance (vacuously True for a term the ADEV does not show)."""
         return bool(not self.visible or abs(self.rel_error) <= self.tolerance)
@@ -1019,6 +1142,11 @@ class GyroCheck:
         """Every term the ADEV shows read back within its tolerance."""
         return all(r.within_tolerance for r in self.terms.values())
 
+    @property
+    def unchecked(self) -> tuple:
+        """The terms this record cannot check (TermReadback.checked False)."""
+        return tuple(t for t, r in self.terms.items() if not r.checked)
+
 
 def _default_window(terms, taus_s: np.ndarray, fs_hz: float) -> tuple:
     if list(terms) == ["angle_random_walk"]:
@@ -1029,7 +1157,7 @@ def _default_window(terms, taus_s: np.ndarray, fs_hz: float) -> tuple:
 def check_gyro(gyro: "str | GyroSpec | Mapping", duration_s: float | None = None,
                options: SimOptions = SimOptions(), sources: ErrorSources = DEFAULT_SOURCES,
                taus_s=None, tau_range_s=None, axis: int = 0,
-               bias_check: bool = True) -> GyroCheck:
+               bias_check: bool = True, flicker_follows_record: bool = True) -> GyroCheck:
     """Record the gyro at rest, compute its ADEV, read every term back, and check the bias.
 
     Parameters
@@ -1050,10 +1178,15 @@ def check_gyro(gyro: "str | GyroSpec | Mapping", duration_s: float | None = None
     axis : {0, 1, 2}
     bias_check : bool
         Also run bias_invisibility and the mean-removed curve (three more records).
+    flicker_follows_record : bool
+        True (default): the bias instability is flicker noise over every tau of the record
+        (record_conventions); the conventions used are in GyroCheck.options.
 
     Returns
     -------
     GyroCheck
+        Each TermReadback says whether the term was checked (shown, and a tolerance of at most
+        TARGET_TOLERANCE); one that was not is reported as such, never skipped silently.
     """
     spec = resolve_gyro(gyro)
     options = check_options(options)
@@ -1062,11 +1195,15 @@ def check_gyro(gyro: "str | GyroSpec | Mapping", duration_s: float | None = None
     if duration_s is None:
         duration_s, fs_auto = record_for(spec, options.conventions, sources)
         options = options.replace(fs_hz=fs_auto)
+    if flicker_follows_record:
+        options = options.replace(conventions=record_conventions(spec, options.conventions,
+                                                                 duration_s))
     fs, conv = options.fs_hz, options.conventions
     expected = expected_coefficients(spec, fs, conv, sources)
     if not expected:
-        raise ValueError("sources: no random term is on with a non-zero coefficient, so the "
-                         "ADEV has nothing to read back")
+        raise ValueError(f"sources: the {spec.name} has no random term on with a non-zero "
+                         "coefficient, so its ADEV has nothing to read back (skip its Allan "
+                         "check)")
     rate = stationary_output(spec, duration_s, sources, options, axis)
     if taus_s is None:
         taus_s = log_taus(duration_s, fs)
@@ -1077,8 +1214,7 @@ def check_gyro(gyro: "str | GyroSpec | Mapping", duration_s: float | None = None
     i1 = curve.index(1.0)
     window = _default_window(expected, curve.taus_s, fs) if tau_range_s is None else tau_range_s
     sel = _window(curve.taus_s, window, 1)[0]
-    share = {t: float(np.max(v[sel])) for t, v in term_shares(shapes, expected).items()}
-    visible = [t for t in expected if share[t] > VISIBLE_SHARE] or [max(share, key=share.get)]
+    share, visible = _visible_terms(shapes, expected, sel)
     fit = fit_terms(curve.taus_s, curve.adev_dps, curve.edf, {t: shapes[t] for t in visible},
                     window, held={t: (expected[t], shapes[t]) for t in expected
                                   if t not in visible})

@@ -37,7 +37,7 @@ from matplotlib.lines import Line2D
 from matplotlib.ticker import LogFormatter, LogLocator, NullFormatter
 
 from ..allan import (ARW_TAU_RANGE_S, BIAS_INSTABILITY_FACTOR, READ_TAU_S, TERM_UNITS,
-                     VISIBLE_SHARE, GyroCheck)
+                     TARGET_TOLERANCE, VISIBLE_SHARE, GyroCheck)
 from .style import OKABE_ITO, PUBLISHED_STYLE, gyro_colour
 
 __all__ = ["TERM_LABELS", "TERM_SYMBOLS", "TERM_ROW_PREFIX", "log_axes", "ident", "fmt",
@@ -165,6 +165,7 @@ def check_rows(checks: Iterable[GyroCheck]) -> list[dict]:
             add(f"{pre}_rel_sigma_bound", r.rel_sigma_bound, "1")
             add(f"{pre}_tolerance", r.tolerance, "1")
             add(f"{pre}_within_tolerance", float(r.within_tolerance), "1")
+            add(f"{pre}_checked", float(r.checked), "1")
             add(f"{pre}_max_share", r.max_share, "1")
         add("adev_1s", c.adev_1s_dps, "deg/s")
         add("edf_1s", c.edf_1s, "1")
@@ -188,10 +189,11 @@ def _term_sentence(c: GyroCheck, term: str) -> str:
     sym, unit = TERM_SYMBOLS[term], TERM_UNITS[term]
     lo, hi = c.fit_tau_range_s
     if not r.visible:
-        return (f"{sym} = {fmt(r.datasheet, '.4g')} {unit} is **not shown**: it carries at "
-                f"most {_pct(r.max_share, 0)} of the Allan variance between {fmt(lo, 'g')} and "
-                f"{fmt(hi, '.4g')} s (a term shows where it carries more than "
-                f"{_pct(VISIBLE_SHARE, 0)}), so it is held at that value in the fit")
+        return (f"{sym} = {fmt(r.datasheet, '.4g')} {unit} is **not shown, so this record "
+                f"cannot check it**: it carries at most {_pct(r.max_share, 0)} of the Allan "
+                f"variance between {fmt(lo, 'g')} and {fmt(hi, '.4g')} s (a term shows where "
+                f"it carries more than {_pct(VISIBLE_SHARE, 0)}), so it is held at that value "
+                "in the fit")
     where = {"angle_random_walk": f"the -1/2 line at {fmt(READ_TAU_S[term], 'g')} s",
              "bias_instability": f"the floor / {fmt(BIAS_INSTABILITY_FACTOR, '.3g')}",
              "rate_random_walk": f"the +1/2 line at {fmt(READ_TAU_S[term], 'g')} s"}[term]
@@ -199,9 +201,13 @@ def _term_sentence(c: GyroCheck, term: str) -> str:
     if abs(r.expected / r.datasheet - 1) > 1e-12:
         conv = f" ({fmt(r.datasheet, '.4g')} x {fmt(r.expected / r.datasheet, '.4g')})"
     verdict = "within" if r.within_tolerance else "**outside**"
-    return (f"{sym} ({where}) = **{fmt(r.readback, '.4g')}** {unit}, expected "
+    text = (f"{sym} ({where}) = **{fmt(r.readback, '.4g')}** {unit}, expected "
             f"{fmt(r.expected, '.4g')}{conv}: {fmt(100 * r.rel_error, '+.2f')} %, {verdict} "
             f"+-{_pct(r.tolerance)} (3 x the bound {_pct(r.rel_sigma_bound)} on its std)")
+    if not r.checked:
+        text += (f" -- **this record cannot check it**: {r.why_unchecked} "
+                 f"({fmt(c.duration_s, '.4g')} s at {fmt(c.options.fs_hz, 'g')} Hz)")
+    return text
 
 
 def check_markdown(checks: Sequence[GyroCheck]) -> str:
@@ -246,15 +252,19 @@ def check_markdown(checks: Sequence[GyroCheck]) -> str:
             if invisible else
             "**The bias is not invisible to round-off here** (see the differences above).")
     every = all(c.within_tolerance for c in checks)
+    n_checked = sum(1 for c in checks for r in c.terms.values() if r.checked)
     n_terms = sum(1 for c in checks for r in c.terms.values() if r.visible)
-    hidden = [f"{TERM_SYMBOLS[t]} of the {c.name}" for c in checks
-              for t, r in c.terms.items() if not r.visible]
+    unchecked = [f"{TERM_SYMBOLS[t]} of the {c.name} ({r.why_unchecked})" for c in checks
+                 for t, r in c.terms.items() if not r.checked]
     lines.append("")
     lines.append(
         (f"All {n_terms} coefficients the Allan deviations show are read back within their "
-         "tolerances." if every else
-         "**Not every coefficient is read back within its tolerance** (see above).")
-        + (" Not shown, and so not read: " + ", ".join(hidden) + "." if hidden else ""))
+         "tolerances" if every else
+         "**Not every coefficient is read back within its tolerance** (see above)")
+        + f"; {n_checked} of them with a tolerance of at most {_pct(TARGET_TOLERANCE, 0)}, "
+        "which checks them."
+        + (" **Not checked by these records:** " + "; ".join(unchecked) + "."
+           if unchecked else ""))
     return "\n".join(lines)
 
 
