@@ -85,31 +85,28 @@ def main(argv=None) -> int:
     if not items:
         print(USAGE, file=sys.stderr)
         return 2
+    out = Path(args.out).resolve()
+
+    def rel(p: Path) -> str:
+        return os.path.relpath(p, NOTEBOOK.parent)
+
     try:
         gyros = check_gyros(items)
-        names = [budget.output_name(g) for g in gyros]
         budget.parse_gyros(gyros)          # the same checks as the notebook (duplicate names)
+        # the file names, as the notebook makes them (budget.output_paths: one place)
+        paths = budget.output_paths(gyros, figure_dir=rel(out / "figures"),
+                                    results_dir=rel(out / "results"), comparison=args.name)
     except SystemExit as e:
         print(e, file=sys.stderr)
         return 2
     except ValueError as e:
         print(f"budget: {e}", file=sys.stderr)
         return 2
-    out = Path(args.out).resolve()
-    several = len(gyros) > 1
-    stem = f"budget-{args.name}" if several else f"budget-{names[0]}"
-    if several and stem in {f"budget-{n}" for n in names}:
-        print(f"budget: --name {args.name} is also a gyro's name; choose another", file=sys.stderr)
-        return 2
 
-    def rel(p: Path) -> str:
-        return os.path.relpath(p, NOTEBOOK.parent)
-
-    params = {"gyro": gyros if several else gyros[0],
-              "figure_path": rel(out / "figures" / stem),
-              "results_path": rel(out / "results" / f"{stem}.csv")}
+    params = {"gyro": gyros if len(gyros) > 1 else gyros[0],
+              "figure_path": paths.figure, "results_path": paths.table}
     cmd = [sys.executable, str(ROOT / "scripts" / "run_notebook.py"), str(NOTEBOOK),
-           str(out / "results" / "notebooks" / f"{stem}.ipynb"), "--kernel", args.kernel]
+           str(out / "results" / "notebooks" / f"{paths.stem}.ipynb"), "--kernel", args.kernel]
     for k, v in params.items():
         cmd += ["-p", k, json.dumps(v)]
     for k, v in args.p:

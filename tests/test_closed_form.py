@@ -336,16 +336,27 @@ def test_total_noise_std_combines_the_random_terms():
 
 
 def test_adev_of_the_new_terms():
+    # the Allan deviations of the two terms beyond Eq. 1, from the shapes the Allan check fits
+    from gyro_attitude import allan
     spec = _with(bias_instability_dps=0.01, rate_random_walk_dps_per_rts=1e-3)
     tau = np.array([0.3, 3.0, 30.0])
-    assert_allclose(closed_form.rate_random_walk_adev_dps(spec, tau), 1e-3 * np.sqrt(tau / 3),
-                    rtol=1e-15)
+    rrw = 1e-3 * np.sqrt(allan.term_avar_shapes(spec, tau, ["rate_random_walk"])[
+        "rate_random_walk"])
+    assert_allclose(rrw, 1e-3 * np.sqrt(tau / 3), rtol=1e-15)
     floor = sensors.FLICKER_ADEV_FACTOR * 0.01
-    adev = closed_form.bias_instability_adev_dps(spec, np.geomspace(1, 1000, 31))
+
+    def bi(t, conv=Conventions()):
+        return 0.01 * np.sqrt(allan.term_avar_shapes(spec, t, ["bias_instability"], conv)[
+            "bias_instability"])
+    adev = bi(np.geomspace(1, 1000, 31))
     assert np.all(np.abs(adev / floor - 1) <= sensors.flicker_adev_ripple() * (1 + 1e-4))
     wide = Conventions(flicker_tau_range_s=(0.01, 1e4))
-    assert np.abs(closed_form.bias_instability_adev_dps(spec, 0.05, wide) / floor - 1) \
-        <= sensors.flicker_adev_ripple(wide) * (1 + 1e-4)
+    assert np.abs(bi([0.05], wide) / floor - 1) <= sensors.flicker_adev_ripple(wide) * (1 + 1e-4)
+    # the shape does not depend on the B_f that builds it, even for a gyro of +-1 deg/s
+    small = dataclasses.replace(spec, range_dps=1.0)
+    assert_allclose(allan.term_avar_shapes(small, tau, ["bias_instability"])["bias_instability"],
+                    allan.term_avar_shapes(spec, tau, ["bias_instability"])["bias_instability"],
+                    rtol=1e-12)
 
 
 @pytest.mark.parametrize("call, match", [
@@ -357,8 +368,6 @@ def test_adev_of_the_new_terms():
     (lambda: closed_form.noise_angle_std_deg("FOG", 1.0, 1000.0, sources="all"), "sources"),
     (lambda: closed_form.noise_angle_std_deg("FOG", 1.0, np.inf, sources=ErrorSources()),
      "fs_hz"),
-    (lambda: closed_form.rate_random_walk_adev_dps("FOG", 0.0), "tau_s"),
-    (lambda: closed_form.bias_instability_adev_dps("FOG", [-1.0]), "tau_s"),
 ])
 def test_new_closed_forms_bad_input(call, match):
     with pytest.raises(ValueError, match=match):

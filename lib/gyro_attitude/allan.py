@@ -477,9 +477,11 @@ def term_avar_shapes(gyro: "str | GyroSpec | Mapping", taus_s, terms=TERMS,
         elif term == "rate_random_walk":
             out[term] = t / 3.0
         elif term == "bias_instability":
-            unit = dataclasses.replace(spec, bias_instability_dps=1.0)
-            corr, sig = flicker_gm_terms(unit, conventions)
-            sig_dps = np.asarray(sig) * RAD
+            # per unit B_f^2: a B_f inside any range, divided out
+            b = 0.5 * min(1.0, spec.range_dps)
+            corr, sig = flicker_gm_terms(dataclasses.replace(spec, bias_instability_dps=b),
+                                         conventions)
+            sig_dps = np.asarray(sig) * RAD / b
             out[term] = sum(s * s * gauss_markov_avar(t, c) for c, s in zip(corr, sig_dps))
         else:
             raise ValueError(f"terms: unknown term {term!r}; allowed: {', '.join(TERMS)}")

@@ -278,6 +278,21 @@ class OutputPaths:
     comparison_figure: str | None
     comparison_results: str | None
 
+    @property
+    def figure(self) -> str:
+        """The run's own figure stem: the comparison's with several gyros, else the gyro's."""
+        return self.comparison_figure or next(iter(self.figures.values()))
+
+    @property
+    def table(self) -> str:
+        """The run's own CSV: the comparison's with several gyros, else the gyro's."""
+        return self.comparison_results or next(iter(self.results.values()))
+
+    @property
+    def stem(self) -> str:
+        """The run's name, budget-<name> (its executed notebook is results/notebooks/<stem>)."""
+        return Path(self.figure).name
+
 
 def output_paths(gyros: Sequence, figure_path: str | None = None,
                  results_path: str | None = None, figure_dir: str = "../figures",

@@ -36,8 +36,7 @@ noise_angle_std_deg
     random term that is on).
 rate_random_walk_angle_std_deg, bias_instability_angle_std_deg
     The same for the two noise terms beyond Eq. 1, each alone.
-rate_random_walk_adev_dps, bias_instability_adev_dps
-    Their Allan deviations (the rate noise, not the angle).
+(Their Allan deviations are allan.term_avar_shapes.)
 time_to_reach_s
     When a first-order error with noise band first reaches a threshold.
 """
@@ -58,7 +57,7 @@ from .units import DEG, RAD
 __all__ = ["bias_error_deg", "accel_error_deg", "scale_factor_error_deg",
            "first_order_error_deg", "exact_constant_error_deg", "noise_angle_std_deg",
            "rate_random_walk_angle_std_deg", "bias_instability_angle_std_deg",
-           "rate_random_walk_adev_dps", "bias_instability_adev_dps", "time_to_reach_s"]
+           "time_to_reach_s"]
 
 
 def _k(spec, sources, conventions):
@@ -288,33 +287,6 @@ def bias_instability_angle_std_deg(gyro, t_s, fs_hz: float | None = None,
     t = _times(t_s)
     return np.sqrt(_flicker_var_rad2(spec, t, fs_hz, conventions)) * RAD * _gain(
         spec, conventions, scale_factor)
-
-
-def rate_random_walk_adev_dps(gyro, tau_s) -> np.ndarray:
-    """Allan deviation of the rate random walk, K sqrt(tau / 3), deg/s, shape of tau_s."""
-    spec = resolve_gyro(gyro)
-    tau = np.asarray(tau_s, dtype=float)
-    if not np.all(np.isfinite(tau)) or np.any(tau <= 0):
-        raise ValueError("tau_s: must be finite and > 0")
-    return spec.rate_random_walk_dps_per_rts * np.sqrt(tau / 3.0)
-
-
-def bias_instability_adev_dps(gyro, tau_s, conventions: Conventions = Conventions()
-                              ) -> np.ndarray:
-    """Allan deviation of the bias-instability model (continuous time), deg/s.
-
-    sqrt(sum_j sigma_j^2 gauss_markov_avar(tau, T_j)): within sensors.flicker_adev_ripple of
-    FLICKER_ADEV_FACTOR B_f (0.664 B_f) over conventions.flicker_tau_range_s, falling off
-    outside it. Shape of tau_s.
-    """
-    spec = resolve_gyro(gyro)
-    tau = np.asarray(tau_s, dtype=float)
-    if not np.all(np.isfinite(tau)) or np.any(tau <= 0):
-        raise ValueError("tau_s: must be finite and > 0")
-    avar = np.zeros_like(tau)
-    for corr, sigma in zip(*flicker_gm_terms(spec, conventions)):
-        avar = avar + sigma ** 2 * gauss_markov_avar(tau, corr)
-    return np.sqrt(avar) * RAD
 
 
 def time_to_reach_s(threshold_deg: float, drift_dps: float, noise_arw_dps_rthz: float = 0.0,
