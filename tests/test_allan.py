@@ -465,3 +465,23 @@ def test_log_axes_labels_and_minor_ticks():
 def test_bad_input_raises_value_error_naming_the_parameter(call, name):
     with pytest.raises(ValueError, match=rf"^{name}\b"):
         call()
+
+
+@pytest.mark.parametrize("rel", [-1e-12, 1e-12])
+def test_checked_and_shown_do_not_flip_on_float_noise(rel):
+    # every datasheet coefficient perturbed by 1e-12 relative: the same record, the same terms
+    # shown and checked, tolerances equal to far better than the 15 % they are judged against
+    spec = resolve_gyro("tactical_fog")
+    moved = dataclasses.replace(
+        spec, noise_density_dps_per_rtHz=spec.noise_density_dps_per_rtHz * (1 + rel),
+        bias_instability_dps=spec.bias_instability_dps * (1 + rel),
+        rate_random_walk_dps_per_rts=spec.rate_random_walk_dps_per_rts * (1 + rel))
+    rec = allan.record_for(spec)
+    assert allan.record_for(moved) == rec
+    conv = allan.record_conventions(spec, Conventions(), rec[0])
+    a = allan.predicted_tolerances(spec, *rec, conv)
+    b = allan.predicted_tolerances(moved, *rec, conv)
+    assert a.keys() == b.keys()
+    for t in a:
+        assert (a[t] <= allan.TARGET_TOLERANCE) == (b[t] <= allan.TARGET_TOLERANCE)
+        assert b[t] == pytest.approx(a[t], rel=1e-9)

@@ -282,7 +282,7 @@ def budget_markdown(b: Budget) -> str:
                  f"= {fmt(b.drift_dps * 3600, '.3g')} deg/h, white noise "
                  f"{fmt(b.arw_deg_per_rts, '.3g')} deg/sqrt(s) = "
                  f"{fmt(b.arw_deg_per_rts * 60, '.3g')} deg/sqrt(h).")
-    big = b.closed_form["total"] > 180
+    big = b.closed_form["total"] > 180.0 * (1.0 + 1e-9)   # not flipped by float noise at 180
     if big.any():
         lines.append(f"- From {format_duration(b.horizons_s[big][0])} on the accumulated error "
                      "exceeds 180 deg: reported as accumulated angle; the attitude itself is "
