@@ -572,14 +572,17 @@ def test_make_budget_that_fails_leaves_nothing(tmp_path):
     assert r.returncode != 0
     assert "corrected_bias_fraction: must be a fraction in [0, 1]" in r.stdout + r.stderr
     assert sorted(p for p in out.rglob("*") if p.is_file()) == []
-    # and so does an error in the last step: no file is renamed into place
+    # and so does an error in the last step: no file is renamed into place, and the outputs of
+    # an earlier run are left as they were
+    (tmp_path / "fig.png").write_bytes(b"earlier run")
     outputs = report_budget.Outputs()
     import matplotlib.pyplot as plt
     outputs.figure(tmp_path / "fig", plt.figure())
     outputs.table(tmp_path / "no-such-dir-\0" / "t.csv", [dict(a=1)], ["a"])
     with pytest.raises(ValueError):
         outputs.commit()
-    assert sorted(p.name for p in tmp_path.iterdir()) == ["out"]
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["fig.png", "out"]
+    assert (tmp_path / "fig.png").read_bytes() == b"earlier run"
 
 
 # --------------------------------------------------------------------------- saturation
