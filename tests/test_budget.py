@@ -636,3 +636,17 @@ def test_rankings_and_dominance_do_not_flip_on_float_noise(rel):
     shares.update(scale_factor=0.5 * (1 + 1e-6))
     assert budget.dominant_source(shares) == "scale_factor"
     assert budget.dominant_source({s: math.nan for s in budget.SOURCES}) == "none"
+
+
+def test_a_bad_datasheet_file_is_named_with_its_field(tmp_path):
+    sheet = json.loads((ROOT / "lib" / "gyro_attitude" / "data" / "gyros"
+                        / "tactical_fog.json").read_text())
+    path = tmp_path / "my fog.json"
+    path.write_text(json.dumps({**sheet, "bias": "600 deg/s"}))
+    with pytest.raises(ValueError, match=r"gyro file '.*my fog\.json': bias: '600 deg/s': "
+                                         r"600\.0 deg/s is at or above the range"):
+        budget.error_budget(str(path), simulate_max_s=0.0)
+    path.write_text(json.dumps({**sheet, "bais": "1 deg/s"}))
+    with pytest.raises(ValueError, match=r"my fog\.json': bais: unknown datasheet field "
+                                         r"\(did you mean 'bias'\?\)"):
+        budget.error_budget(str(path), simulate_max_s=0.0)

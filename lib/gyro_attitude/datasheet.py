@@ -9,15 +9,19 @@ and bias instability of IEEE Std 952-1997 (see sensors.py).
 Fields (DATASHEET_FIELDS holds each one's dimension, an example and the GyroSpec field)
 ------
 required
-    name (text), range (angular rate, the +-R of the output), bandwidth (frequency),
-    bias (the constant turn-on bias B: an angular rate, "0.5 deg/h", or a percent of span,
-    "0.1 % of span", meaning percent of the span as Table 1 uses it, see Conventions.span),
+    name (text), range (angular rate, the +-R of the output), bandwidth (frequency; it enters
+    the model only with Conventions.bandlimit, the noise convention "sqrt_bandwidth" and the
+    plausibility check of the noise, so at the defaults any bandwidth gives the same numbers),
+    bias (the constant turn-on bias B: an angular rate, "0.5 deg/h"; a percent of full scale,
+    "0.1 % FS", meaning percent of the range R; or a percent of span, "0.1 % of span", meaning
+    percent of the span as Table 1 uses it, see Conventions.span),
     exactly one of angle_random_walk ("0.012 deg/sqrt(h)") and noise_density
     ("0.0035 (deg/s)/sqrt(Hz)"): the same quantity N (1 deg/sqrt(h) = 1/60 (deg/s)/sqrt(Hz)),
     scale_factor_error (dK/K, a fraction: "50 ppm", "0.1 %").
 optional, default 0
-    bias_instability (B_f of IEEE Std 952, an angular rate; the Allan deviation floor is
-    0.664 B_f), rate_random_walk (K, "0.1 (deg/h)/sqrt(h)"), accel_sensitivity (S, an angular
+    bias_instability (the Allan-deviation minimum as ADI, Sensonor, KVH and Bosch print it, an
+    angular rate; stored as IEEE Std 952's B = minimum / 0.664) or bias_instability_ieee952_B
+    (that B itself, for a datasheet that prints B), rate_random_walk (K, "0.1 (deg/h)/sqrt(h)"), accel_sensitivity (S, an angular
     rate per acceleration, "1 (deg/h)/g"), scale_factor (K, a voltage per angular rate,
     "10 mV/(deg/s)"; 0 means not stated: Eq. 1 uses only dK/K).
 free text
@@ -27,8 +31,12 @@ Any unit of the right dimension is accepted. Angles are a dimension of their own
 rad, mrad, deg, arcmin, arcsec), so that "0.05 deg" is not mistaken for a rate. Times: s, ms, us,
 min, h (hr); Hz, kHz; g (also g0) is standard gravity, 9.80665 m/s^2, and mg a thousandth of it;
 m/s^2; V, mV; %, percent, ppm; dps = deg/s and dph = deg/h. Square roots: sqrt(h), sqrt(Hz),
-rtHz, "√h"; "°" is deg. A value is one number (decimal point, optional exponent) followed by its
-unit; decimal commas, sums and bare numbers are refused.
+rtHz, rt-Hz, rt(hr), "√h", hr^1/2; "°" (and the ordinal "º" pasted for it) is deg, glued to a
+prefix ("m°/s" is millidegree per second); µ and μ are micro; hz and PPM are accepted; a voltage
+per "°/s" ("10 mV/°/s") is per (deg/s). A value is one number (decimal point, optional exponent)
+followed by its unit, with an optional prefix (±, +-, ≤, <=, <, max, typ) and suffix (typ, rms,
+max, (1 sigma)) that are dropped and reported (Reading.note); decimal commas, sums and bare
+numbers are refused. An unknown field name gets the nearest allowed one ("did you mean").
 
 API
 ---
@@ -36,14 +44,17 @@ UREG
     The pint UnitRegistry with exactly the units above.
 DatasheetField, DATASHEET_FIELDS
     What each field holds: dimension, description, example, requirement, GyroSpec field, unit.
+PREFIXES, SUFFIXES, Reading, parse_value
+    What may surround a printed value; one field's string read, with how it was read.
 parse_quantity
     One field's string -> (GyroSpec field, value in that field's unit).
+suggest_field
+    The nearest allowed field name, for messages.
 is_datasheet
     Whether a mapping is a datasheet (told by its field names) rather than the Table 1 format.
-spec_from_datasheet, load_datasheet
-    A GyroSpec from a mapping or a JSON file in this format.
-SHIPPED_DATASHEETS, datasheet_path
-    The example datasheets shipped in data/gyros/ and their paths.
+read_datasheet, spec_from_datasheet
+    A GyroSpec (and the reading notes) from a mapping in this format. Files and the shipped
+    examples: gyros.py.
 
 Every bad input raises ValueError naming the field and what was expected, e.g.
 "bias_instability: expected an angular rate such as '0.05 deg/h', got '0.05 deg' (dimension

@@ -43,7 +43,8 @@ from matplotlib.patches import Patch
 from ..allan import GyroCheck
 from ..budget import (COMBINE_RULES, KEYS, MAX_TIME_S, RANDOM_SOURCES, SOURCES, Budget,
                       Comparison, SummaryRow, horizon_label, threshold_label)
-from ..sensors import accel_sensitivity_rps_per_ms2, bias_rps, scale_factor_error
+from ..sensors import (accel_sensitivity_rps_per_ms2, bias_rps, flicker_adev_ripple,
+                       scale_factor_error)
 from ..units import RAD
 from .allan import conditions_text as allan_conditions
 from .allan import draw_check, fmt, ident, log_axes
@@ -296,12 +297,17 @@ def budget_markdown(b: Budget) -> str:
                      " deg/s of drift.")
     span = b.conventions.flicker_tau_range_s
     if "bias_instability" in b.random_present:
-        lines.append(f"- Bias instability: flicker noise (flat Allan deviation) from "
+        lines.append(f"- Bias instability: flicker noise (Allan deviation flat within "
+                     f"{_pct_text(flicker_adev_ripple(b.conventions))}) from "
                      f"{format_duration(span[0])} to {format_duration(span[1])}, beyond the time "
                      "to the largest threshold"
                      + (f" (at rest {format_duration(rest.options.conventions.flicker_tau_range_s[1])})"
                         if rest is not None else "") + ".")
     return "\n".join(lines)
+
+
+def _pct_text(v: float) -> str:
+    return f"{fmt(100.0 * v, '.2g')} %"
 
 
 def saturation_text(b: Budget) -> str:
