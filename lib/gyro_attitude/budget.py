@@ -61,6 +61,23 @@ simulated standard deviation is the sample standard deviation over the realisati
 relative standard error is 1 / sqrt(2 (n - 1)) (5 % for 200 runs). The simulated total combines
 the simulated parts the same way as the closed form.
 
+Bias instability at every horizon. The Gauss-Markov sum that models it has a flat Allan
+deviation only over Conventions.flicker_tau_range_s, beyond which it acts like white rate noise;
+so the span follows the run (flicker_span_s): up to the decade at or above the time to the
+largest threshold, at least one day. Its low end stays the conventions' tau_min. The angle it
+integrates to is that of flicker noise with a low-frequency cutoff near 0.03 / tau_max (tested
+against the Ci closed form of band-limited flicker noise), so it grows like t sqrt(ln t), as
+flicker noise does, at every horizon the budget reports.
+
+Saturation. Where the constant measured rate (omega_i + B + S a_r)(1 + k) is beyond the range
+(Saturation, saturation), the output sits at +-range: the deterministic error is then that of
+the clipped rate, -(clip - omega_i) t, exactly (the simulation agrees); the totals, the crossing
+times and the ranking of compare use it, and the report says so in the headline. Where the
+random terms reach the range (3 sigma), the budget flags that their closed form is not exact.
+
+At rest. Every budget carries the same gyro at rest (AtRest: omega_i = 0, the same a_r, closed
+form), so that bias and noise stand beside the scale-factor drift omega_i k of the roll.
+
 Bias correction ("MEMS which previously underwent a bias correction", Section 5): the bias is
 scaled by a residual fraction of the datasheet maximum. CORRECTED_BIAS_FRACTION = 0.01 is an
 assumption of this module, not the paper's: a turn-on calibration removes the repeatable bias,
@@ -70,7 +87,8 @@ N / sqrt(T): 4.5e-4 deg/s for the MEMS after 60 s, i.e. 0.05 %; 1 % is the conse
 choice.) The summary also shows the ideal correction, bias_fraction = 0.
 
 Datasheets. A Table 1 name ("MEMS", "FOG", "laser"), a shipped datasheet (data/gyros/) or a
-JSON file, read by sensors.resolve_gyro, which stops with a ValueError naming the problem.
+JSON file, read by gyros.resolve_gyro, which stops with a ValueError naming the file and the
+field.
 EXAMPLE_GYRO_JSON (data/example_gyro.json) is an *invented* example of a tactical-grade gyro in
 Table 1's format, not a real product: bias 1 deg/h (2.8e-5 % of a 1000 deg/s span), angle random
 walk 0.05 deg/sqrt(h) (8.3e-4 (deg/s)/sqrt(Hz)), scale-factor error 100 ppm (0.01 %),
@@ -99,12 +117,22 @@ drift_dps, arw_deg_per_rts, crossing_time_s
     threshold.
 noise_rate_independent
     Whether the closed-form random part is the same at two sample rates.
-Budget, error_budget
-    The whole budget of one gyro: closed form, simulation, shares, crossing times, curves.
+ONE_DAY_S, FLICKER_SPAN_MAX_S, flicker_span_s, run_options
+    The bias instability's flicker span following the run, and the options with it.
+SATURATION_RTOL, RANDOM_CLIP_SIGMAS, Saturation, saturation
+    Whether, and how, the output clips at +-range.
+TIE_RTOL, rank_longest, dominant_source, check_fraction
+    Rankings and dominant sources that float noise cannot flip; a checked fraction.
+Budget, AtRest, error_budget
+    The whole budget of one gyro: closed form, simulation, shares, crossing times, curves, and
+    the same gyro at rest. error_budget runs in steps: planning (_plan: the checked arguments
+    and the flicker span), the closed-form side, the deterministic runs, the random runs, the
+    simulated total and the curves.
 SummaryRow, summary_table
     Time to 0.1 / 1 deg for several gyros, rates and bias corrections (closed form).
 Comparison, compare
-    Several budgets side by side, ranked by how long each gyro stays under each threshold.
+    Several budgets side by side, ranked by how long each gyro stays under each threshold, in
+    motion and at rest.
 """
 
 from __future__ import annotations
@@ -1278,7 +1306,7 @@ def error_budget(gyro, rate_dps: float = 10.0, accel_ms2: float = 10.0,
     Parameters
     ----------
     gyro : str, GyroSpec, mapping or path to a JSON datasheet
-        A bad datasheet stops here with sensors.resolve_gyro's ValueError.
+        A bad datasheet stops here with gyros.resolve_gyro's ValueError.
     rate_dps : float
         Constant true roll rate omega_i, deg/s.
     accel_ms2 : float
