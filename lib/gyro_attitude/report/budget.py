@@ -415,6 +415,11 @@ def plot_budget(b: Budget, check: GyroCheck | None = None, title: str | None = N
             ax2.plot(t, np.where(y > 0, y, np.nan), color=_COLOURS[key], lw=1.3,
                      label=PLOT_LABELS[key])
     ax2.plot(t, c["total"], color="black", lw=2.6, label=f"total, {b.rule} (closed form)")
+    if b.at_rest is not None:
+        rest = b.at_rest.curves
+        keep = (rest["t_s"] >= t[0]) & (rest["t_s"] <= t[-1])
+        ax2.plot(rest["t_s"][keep], rest["total"][keep], color="black", lw=1.4, ls="--",
+                 label="total at rest, omega_i = 0 (closed form)")
     if c["sim_t_s"].size:
         ax2.plot(c["sim_t_s"], c["sim_total"], color="0.62", lw=1.3, ls=(0, (4, 3)), zorder=4,
                  label=f"total (simulation, to {format_duration(b.simulated_span_s)})")
