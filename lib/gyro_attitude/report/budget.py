@@ -59,7 +59,7 @@ __all__ = ["SOURCE_NAMES", "PLOT_LABELS", "format_duration", "conditions_markdow
 SOURCE_NAMES = {"bias": "bias", "accel": "acceleration sensitivity",
                 "scale_factor": "scale-factor error", "noise": "white noise",
                 "rate_random_walk": "rate random walk", "bias_instability": "bias instability",
-                "none": "none"}
+                "saturation": "saturation (the clipped output)", "none": "none"}
 PLOT_LABELS = {"bias": "bias $B$", "accel": "acceleration $S a_r$",
                "scale_factor": r"scale factor $\omega_i \Delta K/K$",
                "noise": "white noise (angle random walk)",
@@ -173,7 +173,14 @@ def _deg(v: float) -> str:
     return "n/a" if np.isnan(v) else fmt(v, ".3g")
 
 
+def _saturated(b) -> bool:
+    """Whether a Budget (or AtRest) sits at +-range: the shares of each source do not apply."""
+    return getattr(b, "saturation", None) is not None and b.saturation.deterministic
+
+
 def _dominance_text(b: Budget) -> str:
+    if _saturated(b):
+        return "the clipped output (saturation) sets the error throughout"
     parts = []
     for j, (src, t0, t1) in enumerate(b.dominance):
         if j == 0:
@@ -189,7 +196,10 @@ def _dominance_text(b: Budget) -> str:
 
 def budget_markdown(b: Budget) -> str:
     """The computed "what we see": budget table, dominant sources, agreement, crossing times."""
-    shown = [s for s in SOURCES if np.any(b.closed_form[s] != 0)]
+    pinned = b.saturation is not None and b.saturation.pinned
+    # a random term the clipped output removes is still the gyro's: shown, not "zero"
+    shown = [s for s in SOURCES if np.any(b.closed_form[s] != 0)
+             or (pinned and s in b.random_present)]
     zero = [s for s in SOURCES if s not in shown]
     lines = [f"**{b.name}**, omega_i = {fmt(b.rate_dps, 'g')} deg/s (roll), a_r = "
              f"{fmt(b.accel_ms2, 'g')} m/s^2; total = {COMBINE_RULES[b.rule].split(':')[0]} "
@@ -207,11 +217,14 @@ def budget_markdown(b: Budget) -> str:
         dom = b.dominant(i)
         row = (f"| {format_duration(h)} | " + " | ".join(cells)
                + f" | {_deg(b.closed_form['total'][i])} / {_deg(b.simulated['total'][i])}"
-               f" | {SOURCE_NAMES[dom]} ({fmt(100 * b.shares_closed_form[dom][i], '.3g')} %) |")
+               + (f" | {SOURCE_NAMES['saturation']} |" if _saturated(b) else
+                  f" | {SOURCE_NAMES[dom]} ({fmt(100 * b.shares_closed_form[dom][i], '.3g')} %)"
+                  " |"))
         if rest is not None:
             rd = rest.dominant(i)
-            row += (f" {_deg(rest.closed_form['total'][i])} | {SOURCE_NAMES[rd]} "
-                    f"({fmt(100 * rest.shares[rd][i], '.3g')} %) |")
+            row += (f" {_deg(rest.closed_form['total'][i])} | "
+                    + (f"{SOURCE_NAMES['saturation']} |" if _saturated(rest) else
+                       f"{SOURCE_NAMES[rd]} ({fmt(100 * rest.shares[rd][i], '.3g')} %) |"))
         lines.append(row)
     lines.append("")
     lines.append("(random terms: 1-sigma; CF = closed form; sim = simulation, n/a = not "
@@ -250,11 +263,11 @@ def budget_markdown(b: Budget) -> str:
                          f"standard error of a std from {b.noise_runs} runs is "
                          f"{fmt(100 * se, '.1f')} %, so the largest deviation is "
                          f"{fmt(np.max(np.abs(ratio - 1)) / se, '.2g')} standard errors.")
-    if b.long_fs_hz is not None:
-        low = b.closed_form["random_long_fs"]
-        ok = np.isfinite(b.simulated["random_long_fs"]) & (low > 0)
+    low = b.closed_form["random_long_fs"]
+    ok = np.isfinite(b.simulated["random_long_fs"]) & (low > 0)
+    if b.long_fs_hz is not None and ok.any():
         ratio = b.simulated["random_long_fs"][ok] / low[ok]
-        long = b.horizons_s > b.settings["noise_fs_max_s"]
+        long = (b.horizons_s > b.settings["noise_fs_max_s"]) & (b.closed_form["random"] > 0)
         diff = (float(np.max(np.abs(low[long] / b.closed_form["random"][long] - 1)))
                 if long.any() else float("nan"))
         lines.append(f"- Random terms at {fmt(b.long_fs_hz, 'g')} Hz instead of "
@@ -576,6 +589,8 @@ def summary_conclusion(rows: Sequence[SummaryRow], threshold_deg: float = 1.0) -
 def _dominant_at(b: Budget, t_s: float) -> str:
     if not np.isfinite(t_s):
         return "none"
+    if _saturated(b):
+        return "saturation"
     for src, t0, t1 in b.dominance:
         if t_s <= t1:
             return src
