@@ -612,6 +612,13 @@ def test_saturated_output_reaches_the_headline():
     cmp = budget.compare([b, fog])
     assert cmp.ranking == ((1, 0), (1, 0))
     assert "(saturated)" in report_budget.comparison_markdown(cmp)
+    # with the low-rate batch too (its closed form is zero once the output is pinned), and the
+    # dominant "source" is the saturation, not a share of each source alone
+    b2 = budget.error_budget(spec, 10.0, 10.0, [1.0, 20.0], options=OPTS, simulate_max_s=20.0,
+                             noise_fs_max_s=1.0, n_noise_runs=10, long_fs_hz=4.0)
+    text = report_budget.budget_markdown(b2)
+    assert "| saturation (the clipped output) |" in text
+    assert "exactly zero for this gyro: acceleration sensitivity, rate random walk, bias" in text
     # at the range itself (to float noise) clipping changes nothing: not saturated
     k = spec.scale_factor_error_pct / 100
     at = dataclasses.replace(spec, bias_pct_span=0.0, bias_dps=0.01,
