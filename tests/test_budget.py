@@ -657,3 +657,16 @@ def test_a_bad_datasheet_file_is_named_with_its_field(tmp_path):
     with pytest.raises(ValueError, match=r"my fog\.json': bais: unknown datasheet field "
                                          r"\(did you mean 'bias'\?\)"):
         budget.error_budget(str(path), simulate_max_s=0.0)
+
+
+@pytest.mark.parametrize("rel", [-1e-12, 1e-12])
+def test_recommendation_verdict_does_not_flip_on_float_noise(rel):
+    # an optical gyro that lasts exactly as long as the best-corrected MEMS, to float noise, does
+    # not outlast it: the verdict is "does not hold" either way
+    rows = budget.summary_table(["MEMS", "FOG"], (0.0, 10.0), options=OPTS)
+    mems_best = max(r.time_to_s[1] for r in rows if r.gyro == "MEMS" and r.rate_dps == 0.0)
+    moved = [dataclasses.replace(r, time_to_s=(r.time_to_s[0], mems_best * (1 + rel)))
+             if (r.gyro == "FOG" and r.rate_dps == 10.0 and r.bias_case == "datasheet") else r
+             for r in rows]
+    assert "does **not** hold" in report_budget.summary_conclusion(moved, 1.0)
+    assert "recommendation holds" in report_budget.summary_conclusion(rows, 1.0)

@@ -121,7 +121,7 @@ ONE_DAY_S, FLICKER_SPAN_MAX_S, flicker_span_s, run_options
     The bias instability's flicker span following the run, and the options with it.
 SATURATION_RTOL, RANDOM_CLIP_SIGMAS, Saturation, saturation
     Whether, and how, the output clips at +-range.
-TIE_RTOL, rank_longest, dominant_source, check_fraction
+TIE_RTOL, rank_longest, clearly_longer, dominant_source, check_fraction
     Rankings and dominant sources that float noise cannot flip; a checked fraction.
 Budget, AtRest, error_budget
     The whole budget of one gyro: closed form, simulation, shares, crossing times, curves, and
@@ -164,7 +164,7 @@ __all__ = [
     "threshold_label", "closed_form_errors",
     "combine", "shares", "drift_dps", "arw_deg_per_rts", "crossing_time_s", "ONE_DAY_S",
     "FLICKER_SPAN_MAX_S", "flicker_span_s", "run_options", "SATURATION_RTOL",
-    "RANDOM_CLIP_SIGMAS", "Saturation", "saturation", "TIE_RTOL", "rank_longest",
+    "RANDOM_CLIP_SIGMAS", "Saturation", "saturation", "TIE_RTOL", "rank_longest", "clearly_longer",
     "dominant_source", "AtRest", "check_fraction",
     "noise_rate_independent", "Budget", "error_budget", "SummaryRow", "summary_table",
     "Comparison", "compare",
@@ -1538,13 +1538,14 @@ def rank_longest(times_s) -> tuple:
     out = []
     for j in order:
         pos = len(out)
-        while pos > 0 and _clearly_longer(t[j], t[out[pos - 1]]):
+        while pos > 0 and clearly_longer(t[j], t[out[pos - 1]]):
             pos -= 1
         out.insert(pos, j)
     return tuple(out)
 
 
-def _clearly_longer(a: float, b: float) -> bool:
+def clearly_longer(a: float, b: float) -> bool:
+    """a > b by more than TIE_RTOL (relative); inf is longer than any finite time."""
     if math.isinf(a) or math.isinf(b):
         return a > b
     return a > b * (1.0 + TIE_RTOL)

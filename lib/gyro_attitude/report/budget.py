@@ -42,7 +42,8 @@ from matplotlib.patches import Patch
 
 from ..allan import GyroCheck
 from ..budget import (COMBINE_RULES, KEYS, MAX_TIME_S, RANDOM_SOURCES, SOURCES, Budget,
-                      Comparison, SummaryRow, horizon_label, threshold_label)
+                      Comparison, SummaryRow, clearly_longer, horizon_label, rank_longest,
+                      threshold_label)
 from ..sensors import (accel_sensitivity_rps_per_ms2, bias_rps, flicker_adev_ripple,
                        scale_factor_error)
 from ..units import RAD
@@ -544,8 +545,8 @@ def summary_conclusion(rows: Sequence[SummaryRow], threshold_deg: float = 1.0) -
     rates = sorted({r.rate_dps for r in rows})
     fast, slow = rates[-1], rates[0]
     lines = []
-    sheet = sorted([r for r in rows if r.rate_dps == fast and r.bias_case == "datasheet"],
-                   key=lambda r: -r.time_to_s[i])
+    fast_rows = [r for r in rows if r.rate_dps == fast and r.bias_case == "datasheet"]
+    sheet = [fast_rows[j] for j in rank_longest([r.time_to_s[i] for r in fast_rows])]
     lines.append(f"- At {fmt(fast, 'g')} deg/s with the datasheet bias the roll error stays "
                  f"under {fmt(threshold_deg, 'g')} deg for: " + "; ".join(
                      f"{r.gyro} {format_duration(r.time_to_s[i])} "
@@ -568,7 +569,7 @@ def summary_conclusion(rows: Sequence[SummaryRow], threshold_deg: float = 1.0) -
                             f"long as the best-corrected MEMS at {fmt(slow, 'g')} deg/s")
         longest = max(opt, key=lambda r: r.time_to_s[i])
         shortest = min(opt, key=lambda r: r.time_to_s[i])
-        holds = all(r.time_to_s[i] > best_mems for r in opt)
+        holds = all(clearly_longer(r.time_to_s[i], best_mems) for r in opt)
         lines.append("- " + "; ".join(verdicts) + ". "
                      + ("So the ranking of the recommendation holds: every optical gyro under "
                         "dynamics outlasts the bias-corrected MEMS at rest. "
