@@ -24,6 +24,7 @@ from gyro_attitude.report import budget as report_budget
 from gyro_attitude.report import results
 from gyro_attitude.sensors import get_gyro
 from gyro_attitude.units import G0
+from numpy.testing import assert_allclose
 
 ROOT = Path(__file__).resolve().parents[1]
 FS = 200.0          # updates every 4 / 200 = 0.02 s: 1, 10 and 60 s are on the grid
@@ -120,7 +121,10 @@ def test_new_sources_in_the_budget(tactical):
                                * np.sqrt(1 + 0.5 / n ** 2), rtol=1e-12)
     np.testing.assert_allclose(b.closed_form["bias_instability"],
                                closed_form.bias_instability_angle_std_deg(
-                                   spec, t, FS, OPTS.conventions), rtol=1e-15)
+                                   spec, t, FS, b.conventions), rtol=1e-15)
+    # with the flicker span the run needs: the conventions' (1, 1000) s extended to one day
+    assert OPTS.conventions.flicker_tau_range_s == (1.0, 1000.0)
+    assert b.conventions.flicker_tau_range_s == (1.0, 1e5)
     # independent terms: the random part is their root sum of squares, times (1 + k) in the total
     rss = np.sqrt(sum(b.closed_form[s] ** 2 for s in budget.RANDOM_SOURCES))
     np.testing.assert_allclose(b.closed_form["random"], rss, rtol=1e-15)
@@ -141,7 +145,7 @@ def test_crossing_time_accounts_for_the_new_sources(tactical):
     assert np.all(tactical.time_to_s < t_plain)
     # and the crossing solves the combined envelope: total(t) = threshold
     for thr, t in zip(tactical.thresholds_deg, tactical.time_to_s):
-        e = budget.closed_form_errors(spec, 10.0, 10.0, [t], OPTS)
+        e = budget.closed_form_errors(spec, 10.0, 10.0, [t], tactical.options)
         assert budget.combine(e)[0] == pytest.approx(thr, rel=1e-12)
         e_before = budget.closed_form_errors(spec, 10.0, 10.0, [t * (1 - 1e-6)], OPTS)
         assert budget.combine(e_before)[0] < thr
@@ -532,3 +536,137 @@ def test_bias_instability_closed_form_is_exactly_zero_without_one():
     np.testing.assert_array_equal(e["bias_instability"], closed_form.bias_instability_angle_std_deg(
         spec, t, OPTS.fs_hz, OPTS.conventions) + 0.0)
     assert np.all(e["bias_instability"][1:] > 0)
+
+
+# --------------------------------------------------------------------------- flicker span
+
+def test_bias_instability_stays_flicker_noise_up_to_the_largest_threshold():
+    # a navigation RLG at rest with its bias removed: the bias instability dominates for days
+    opts = budget.DEFAULT_OPTIONS.replace(bias_fraction=0.0)
+    span = budget.flicker_span_s("navigation_rlg", 0.0, 10.0, [0.1, 1.0], options=opts)
+    run = budget.run_options("navigation_rlg", 0.0, 10.0, [0.1, 1.0], options=opts)
+    assert run.conventions.flicker_tau_range_s == (1.0, span)
+    t1 = budget.crossing_time_s("navigation_rlg", 0.0, 10.0, 1.0, options=run)[0]
+    assert budget.ONE_DAY_S < t1 <= span
+    # the smallest decade that holds the crossing: one decade less would not
+    shorter = opts.replace(flicker_tau_range_s=(1.0, span / 10))
+    assert budget.crossing_time_s("navigation_rlg", 0.0, 10.0, 1.0, options=shorter)[0] > span / 10
+    # the Allan deviation is flat to the stated ripple over the whole span
+    assert sensors.flicker_adev_ripple(run.conventions) < 0.0128
+    # with the span fixed at 1000 s the bias instability would act like white noise beyond it
+    # and the time to 1 deg would be far longer
+    fixed = budget.crossing_time_s("navigation_rlg", 0.0, 10.0, 1.0, options=opts)[0]
+    assert fixed > 10 * t1
+    # a gyro without bias instability keeps the conventions as they are
+    assert budget.run_options("FOG", 0.0, 10.0, options=opts) == opts
+
+
+def test_make_budget_that_fails_leaves_nothing(tmp_path):
+    # a bad parameter noticed only after the budgets are computed used to leave the figures;
+    # now every file is written in the last cell, and the error names the parameter
+    out = tmp_path / "out"
+    r = subprocess.run(["make", "-s", "-C", str(ROOT), "-o", ".venv/.installed", "budget",
+                        "GYRO=tactical_fog", f"BUDGET_DIR={out}",
+                        "BUDGET_PARAMS=-p simulate_max_s 0 -p corrected_bias_fraction 2"],
+                       capture_output=True, text=True, timeout=240)
+    assert r.returncode != 0
+    assert "corrected_bias_fraction: must be a fraction in [0, 1]" in r.stdout + r.stderr
+    assert sorted(p for p in out.rglob("*") if p.is_file()) == []
+    # and so does an error in the last step: no file is renamed into place, and the outputs of
+    # an earlier run are left as they were
+    (tmp_path / "fig.png").write_bytes(b"earlier run")
+    outputs = report_budget.Outputs()
+    import matplotlib.pyplot as plt
+    outputs.figure(tmp_path / "fig", plt.figure())
+    outputs.table(tmp_path / "no-such-dir-\0" / "t.csv", [dict(a=1)], ["a"])
+    with pytest.raises(ValueError):
+        outputs.commit()
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["fig.png", "out"]
+    assert (tmp_path / "fig.png").read_bytes() == b"earlier run"
+
+
+# --------------------------------------------------------------------------- saturation
+
+def test_saturated_output_reaches_the_headline():
+    # a 5 deg/s range under a 10 deg/s roll: the output sits at 5 deg/s, so the roll error grows
+    # at 5 deg/s and passes 1 deg after about 0.2 s, not after minutes as the unclipped closed
+    # form says
+    spec = dataclasses.replace(get_gyro("FOG"), range_dps=5.0)
+    b = budget.error_budget(spec, 10.0, 10.0, [0.1, 0.2, 0.4], options=OPTS, simulate_max_s=0.4,
+                            noise_fs_max_s=0.4, n_noise_runs=20, long_fs_hz=None)
+    assert b.saturation.deterministic and b.saturation.pinned
+    assert_allclose(b.closed_form["deterministic"], 5.0 * np.array([0.1, 0.2, 0.4]), rtol=1e-12)
+    # the closed form of the clipped rate is the simulation's, and so are the crossing times
+    np.testing.assert_allclose(b.simulated["deterministic"], b.closed_form["deterministic"],
+                               rtol=1e-9)
+    assert_allclose(b.time_to_s, [0.02, 0.2], rtol=1e-9)   # pinned: no random part left
+    assert_allclose(b.time_to_s_simulated, b.time_to_s, rtol=1e-6)
+    text = report_budget.budget_markdown(b)
+    assert text.splitlines()[2].startswith("**Saturated:**")
+    unclipped = budget.crossing_time_s(dataclasses.replace(spec, range_dps=150.0), 10.0, 10.0,
+                                       [1.0], options=OPTS)[0]
+    assert unclipped > 100 * b.time_to_s[1]
+    # the ranking uses the clipped times: the saturated FOG comes last
+    fog = budget.error_budget("FOG", 10.0, 10.0, [0.1, 0.2, 0.4], options=OPTS,
+                              simulate_max_s=0.0)
+    cmp = budget.compare([b, fog])
+    assert cmp.ranking == ((1, 0), (1, 0))
+    assert "(saturated)" in report_budget.comparison_markdown(cmp)
+    # with the low-rate batch too (its closed form is zero once the output is pinned), and the
+    # dominant "source" is the saturation, not a share of each source alone
+    b2 = budget.error_budget(spec, 10.0, 10.0, [1.0, 20.0], options=OPTS, simulate_max_s=20.0,
+                             noise_fs_max_s=1.0, n_noise_runs=10, long_fs_hz=4.0)
+    text = report_budget.budget_markdown(b2)
+    assert "| saturation (the clipped output) |" in text
+    assert "exactly zero for this gyro: acceleration sensitivity, rate random walk, bias" in text
+    # at the range itself (to float noise) clipping changes nothing: not saturated
+    k = spec.scale_factor_error_pct / 100
+    at = dataclasses.replace(spec, bias_pct_span=0.0, bias_dps=0.01,
+                             range_dps=(10.0 + 0.01) * (1 + k))
+    for rel in (-1e-12, 0.0, 1e-12):
+        s = budget.saturation(at, 10.0 * (1 + rel), 0.0, OPTS)
+        assert abs(s.measured_dps / at.range_dps - 1) < 1e-11
+        assert not s.deterministic
+    assert budget.saturation(at, 10.0 * (1 + 1e-6), 0.0, OPTS).deterministic
+
+
+# --------------------------------------------------------------------------- float noise
+
+@pytest.mark.parametrize("rel", [-1e-12, 1e-12])
+def test_rankings_and_dominance_do_not_flip_on_float_noise(rel):
+    assert budget.rank_longest([100.0, 100.0 * (1 + rel), 50.0]) == (0, 1, 2)
+    assert budget.rank_longest([100.0 * (1 + rel), 100.0, 50.0]) == (0, 1, 2)
+    assert budget.rank_longest([1.0, 2.0, math.inf]) == (2, 1, 0)
+    shares = {s: 0.0 for s in budget.SOURCES}
+    shares.update(bias=0.5, scale_factor=0.5 * (1 + rel))
+    assert budget.dominant_source(shares) == "bias"
+    shares.update(scale_factor=0.5 * (1 + 1e-6))
+    assert budget.dominant_source(shares) == "scale_factor"
+    assert budget.dominant_source({s: math.nan for s in budget.SOURCES}) == "none"
+
+
+def test_a_bad_datasheet_file_is_named_with_its_field(tmp_path):
+    sheet = json.loads((ROOT / "lib" / "gyro_attitude" / "data" / "gyros"
+                        / "tactical_fog.json").read_text())
+    path = tmp_path / "my fog.json"
+    path.write_text(json.dumps({**sheet, "bias": "600 deg/s"}))
+    with pytest.raises(ValueError, match=r"gyro file '.*my fog\.json': bias: '600 deg/s': "
+                                         r"600\.0 deg/s is at or above the range"):
+        budget.error_budget(str(path), simulate_max_s=0.0)
+    path.write_text(json.dumps({**sheet, "bais": "1 deg/s"}))
+    with pytest.raises(ValueError, match=r"my fog\.json': bais: unknown datasheet field "
+                                         r"\(did you mean 'bias'\?\)"):
+        budget.error_budget(str(path), simulate_max_s=0.0)
+
+
+@pytest.mark.parametrize("rel", [-1e-12, 1e-12])
+def test_recommendation_verdict_does_not_flip_on_float_noise(rel):
+    # an optical gyro that lasts exactly as long as the best-corrected MEMS, to float noise, does
+    # not outlast it: the verdict is "does not hold" either way
+    rows = budget.summary_table(["MEMS", "FOG"], (0.0, 10.0), options=OPTS)
+    mems_best = max(r.time_to_s[1] for r in rows if r.gyro == "MEMS" and r.rate_dps == 0.0)
+    moved = [dataclasses.replace(r, time_to_s=(r.time_to_s[0], mems_best * (1 + rel)))
+             if (r.gyro == "FOG" and r.rate_dps == 10.0 and r.bias_case == "datasheet") else r
+             for r in rows]
+    assert "does **not** hold" in report_budget.summary_conclusion(moved, 1.0)
+    assert "recommendation holds" in report_budget.summary_conclusion(rows, 1.0)
