@@ -24,7 +24,8 @@ typo fixed on the way.
 
 from . import attitude, closed_form, experiment, sensors, units
 from .experiment import SimOptions, simulate
-from .sensors import Conventions, ErrorSources, GyroSpec, get_gyro, load_spec, load_table1
+from .gyros import load_spec
+from .sensors import Conventions, ErrorSources, GyroSpec, get_gyro, load_table1
 
 __version__ = "0.3.0"
 

@@ -70,7 +70,8 @@ from scipy import special
 from . import attitude, closed_form, experiment
 from ._validate import check_count, check_open_unit, check_positive, grid_index
 from .experiment import ErrorRun, SimOptions, check_options
-from .sensors import ErrorSources, GyroSpec, measure, resolve_gyro
+from .gyros import resolve_gyro
+from .sensors import ErrorSources, GyroSpec, measure
 from .units import DEG, RAD
 
 __all__ = ["DEFAULT_CHUNK", "DEFAULT_TIMES_S", "DEFAULT_LEVEL", "CHANNEL_NAMES", "chunk_seeds",

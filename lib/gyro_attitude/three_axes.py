@@ -70,7 +70,8 @@ import numpy as np
 from . import attitude, closed_form, experiment
 from ._validate import check_count, grid_index
 from .experiment import ErrorRun, SimOptions, check_options
-from .sensors import ErrorSources, GyroSpec, measure, resolve_gyro
+from .gyros import resolve_gyro
+from .sensors import ErrorSources, GyroSpec, measure
 from .statistics import DEFAULT_CHUNK, simulate_ensemble
 from .units import DEG, RAD
 
@@ -82,13 +83,12 @@ __all__ = ["AXIS_NAMES", "SOURCES", "DEFAULT_RATES_DPS", "GIMBAL_RATES_DPS", "HO
            "gimbal_study"]
 
 AXIS_NAMES = ("roll", "pitch", "yaw")
-_DETERMINISTIC = dict(noise=False, rate_random_walk=False, bias_instability=False)
 SOURCES = {
     "bias": ErrorSources.only("bias"),
     "accel": ErrorSources.only("accel"),
     "noise": ErrorSources.only("noise"),
     "scale_factor": ErrorSources.only("scale_factor"),
-    "no_noise": ErrorSources(**_DETERMINISTIC),
+    "no_noise": ErrorSources.deterministic(),
     "all": ErrorSources(),
 }
 DEFAULT_RATES_DPS = (10.0, 50.0)
