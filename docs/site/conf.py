@@ -1,0 +1,45 @@
+"""Sphinx configuration of the reading site.
+
+scripts/site.py copies this file into the assembled source folder (_site/src/) beside the pages
+it generates from results/, figures/ and docs/, then runs sphinx-build there. Nothing here
+fetches anything: the notebooks are shown as executed (never re-run), MathJax comes from the
+sphinx-mathjax-offline package, the theme ships its own fonts and icons, and search is Sphinx's
+own index, so the built pages work with no network.
+"""
+
+project = "Grigorie & Sandu, reproduced"
+author = "The gyro_attitude reproduction authors"
+html_title = "Gyro errors and the attitude calculus: a reproduction"
+
+extensions = [
+    "myst_nb",                  # Markdown (MyST) pages and executed notebooks
+    "sphinx-mathjax-offline",   # MathJax 3 copied into _static/mathjax, mathjax_path pointed at it
+]
+
+# The notebooks in results/notebooks/ were executed by `make figures`: show them as they are.
+nb_execution_mode = "off"
+# text/markdown outputs (the notebooks' computed conclusions) may hold $...$ math: parse as MyST
+nb_render_markdown_format = "myst"
+# no notebook here holds widgets; never add require.js / widget managers from a CDN
+nb_ipywidgets_js = {}
+myst_enable_extensions = ["dollarmath", "amsmath"]
+myst_heading_anchors = 3
+
+exclude_patterns = ["_extra", "**.ipynb_checkpoints", "**/*.tmp.*"]
+# raw files the pages link to (source and executed notebooks, CSVs, figures, CITATION.cff),
+# copied to the site under their repository paths
+html_extra_path = ["_extra"]
+html_static_path = ["_static"]
+html_css_files = ["site.css"]
+
+html_theme = "sphinx_book_theme"
+html_theme_options = {
+    "home_page_in_toc": True,
+    "show_toc_level": 2,
+    "use_download_button": True,
+    "use_fullscreen_button": False,
+    "use_repository_button": False,
+    "navigation_with_keys": False,
+}
+html_last_updated_fmt = None     # the site's bytes depend only on its inputs
+html_copy_source = True          # the download button offers each page's source
