@@ -61,6 +61,8 @@ class Page:
     csvs: list = field(default_factory=list)      # results/*.csv it names, repository paths
     figures: list = field(default_factory=list)   # figures/*.png it names, repository paths
 
+    label: str = ""                 # its title in the navigation and the gallery
+
     @property
     def is_figure(self) -> bool:
         return bool(FIGURE_PAGE.match(self.name))
@@ -136,6 +138,10 @@ def read_pages(root: Path = ROOT) -> list[Page]:
             page.csvs.insert(0, f"results/{name}.csv")
         pages.append(page)
     pages.sort(key=lambda p: (not p.is_figure, p.name.lower()))
+    # notebooks run from one source (the error budget per gyro) share a title: name them apart
+    titles = [p.title for p in pages]
+    for p in pages:
+        p.label = f"{p.name}: {p.title}" if titles.count(p.title) > 1 else p.title
     return pages
 
 
@@ -234,7 +240,8 @@ def comparison_page(root: Path, pages: list[Page]) -> str:
         body.append(f'<tr id="{html.escape(rid, quote=True)}">' + "".join(cells) + "</tr>")
     table = ('<div class="comparison-table"><table class="table">'
              f"<thead><tr>{head}</tr></thead><tbody>" + "".join(body) + "</tbody></table></div>")
-    return (f"# {title}\n\n{above}\n\n## The table\n\n"
+    return ("---\nhtml_theme.sidebar_secondary.remove: true\n---\n\n"
+            f"# {title}\n\n{above}\n\n## The table\n\n"
             f"Every column of {_a('results/comparison.csv', 'results/comparison.csv')}, one row "
             "per result id. Each id is an anchor (`comparison.html#<id>`) to cite one number; "
             "the figure column links to the figure's page.\n\n"
@@ -289,7 +296,8 @@ def _cite(cff: dict) -> str:
              f"version {cff.get('version', '?')}, {cff.get('date-released', '')}, "
              f"{cff.get('license', '')} license."]
     for ref in refs:
-        where = ", ".join(str(ref[k]) for k in ("journal", "volume", "issue", "year") if k in ref)
+        where = ", ".join(f"{label}{ref[k]}" for k, label in
+                          (("journal", ""), ("volume", "vol. "), ("issue", "no. "), ("year", "")) if k in ref)
         lines.append(f"- {_names(ref['authors'])}, \"{ref['title']}\"" + (f", {where}" if where else "")
                      + ".")
     lines += ["", f"The citation file: {_a('CITATION.cff', 'CITATION.cff')}."]
@@ -319,8 +327,8 @@ def _gallery(root: Path, pages: list[Page]) -> str:
         page = owner.get(rel) or next(
             (p for p in sorted(pages, key=lambda p: -len(p.name)) if png.stem.startswith(p.name + "_")),
             None)
-        caption = page.title if page and png.stem == page.name else \
-            f"{png.stem}" + (f" ({page.title})" if page else "")
+        caption = page.label if page and png.stem == page.name else \
+            f"{png.stem}" + (f" ({page.label})" if page else "")
         img = f'<img src="{html.escape(rel, quote=True)}" alt="{html.escape(png.stem, quote=True)}">'
         inner = f'{img}<span class="caption">{html.escape(caption)}</span>'
         href = _page_href(page.name) if page else rel
@@ -330,13 +338,16 @@ def _gallery(root: Path, pages: list[Page]) -> str:
 
 
 def _toctrees(pages: list[Page]) -> str:
-    def tree(caption, names):
+    def tree(caption, entries):
         return ("```{toctree}\n:hidden:\n:caption: " + caption + "\n\n"
-                + "\n".join(names) + "\n```\n")
+                + "\n".join(entries) + "\n```\n")
+
+    def entries(selected):
+        return [p.name if p.label == p.title else f"{p.label} <{p.name}>" for p in selected]
     return "\n".join([
-        tree("The paper's figures", [p.name for p in pages if p.is_figure]),
+        tree("The paper's figures", entries(p for p in pages if p.is_figure)),
         tree("The comparison", ["comparison", "equations"]),
-        tree("Studies beyond the paper", [p.name for p in pages if not p.is_figure]),
+        tree("Studies beyond the paper", entries(p for p in pages if not p.is_figure)),
     ])
 
 

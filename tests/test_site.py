@@ -73,8 +73,16 @@ class _Ids(HTMLParser):
 
 
 class _Quiet(http.server.SimpleHTTPRequestHandler):
+    """Serves the site silently, keeping every request it answered with an error, the
+    browser's own (an icon it looks for) included."""
+    errors = []
+
     def log_message(self, *args):
         pass
+
+    def log_request(self, code="-", size="-"):
+        if str(code).isdigit() and int(code) >= 400:
+            self.errors.append(f"HTTP {code}: {self.path}")
 
 
 @pytest.fixture(scope="module")
@@ -119,7 +127,7 @@ def browser(server):
         context.close()
 
 
-def _visit(context, url, screenshot=None):
+def _visit(context, url, screenshot=None, full_page=False):
     page = context.new_page()
     problems = []
     page.on("console", lambda m: m.type == "error" and problems.append(f"console: {m.text}"))
@@ -133,7 +141,7 @@ def _visit(context, url, screenshot=None):
     state = page.evaluate(PAGE_STATE)
     if screenshot:
         SCREENSHOTS.mkdir(parents=True, exist_ok=True)
-        page.screenshot(path=str(SCREENSHOTS / screenshot))
+        page.screenshot(path=str(SCREENSHOTS / screenshot), full_page=full_page)
     page.close()
     state["problems"] = problems
     return state
@@ -168,6 +176,7 @@ def test_pages_load_without_error_or_blocked_request(visits, browser):
     bad = {name: v["problems"] for name, v in visits.items() if v["problems"]}
     assert not bad, bad
     assert not blocked, f"requests outside the site: {sorted(set(blocked))}"
+    assert not _Quiet.errors, _Quiet.errors
 
 
 def test_every_image_loads(visits):
@@ -257,9 +266,12 @@ def test_search_finds_a_figure(browser, server):
 
 def test_screenshots(browser, server):
     context, _ = browser
-    shots = {"landing.png": "index.html", "figure.png": "fig08.html",
-             "comparison.png": "comparison.html", "comparison-row.png": f"comparison.html#{RESULT_ID}"}
-    for png, url in shots.items():
-        state = _visit(context, server + url, screenshot=png)
+    # the whole landing page (its gallery), the top of a figure page and of the comparison, and
+    # the comparison opened at one result id's anchor
+    shots = {"landing.png": ("index.html", True), "figure.png": ("fig08.html", False),
+             "comparison.png": ("comparison.html", False),
+             "comparison-row.png": (f"comparison.html#{RESULT_ID}", False)}
+    for png, (url, full_page) in shots.items():
+        state = _visit(context, server + url, screenshot=png, full_page=full_page)
         assert not state["problems"], state["problems"]
         assert (SCREENSHOTS / png).stat().st_size > 10_000

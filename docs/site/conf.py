@@ -45,3 +45,5 @@ html_last_updated_fmt = None     # the site's bytes depend only on its inputs
 html_copy_source = True          # the download button offers each page's source
 # the theme's first-visit mode; left empty, the theme logs a console error on a reader's first page
 html_context = {"default_mode": "light"}
+# an icon of the site's own, so that no browser asks the server for a /favicon.ico it lacks
+html_favicon = "_static/favicon.svg"
