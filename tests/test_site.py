@@ -239,15 +239,13 @@ def test_every_result_id_has_an_anchor_and_links_its_figure(visits, site):
 
 
 def test_math_is_rendered(visits):
-    equations = visits["equations.html"]
-    assert equations["math"] > 10
-    with_math = [n for n, v in visits.items() if v["math"]]
-    assert f"{'fig05'}.html" in with_math       # a notebook's markdown math, too
     for name, v in visits.items():
-        assert not v["math_unrendered"], (name, v["math_unrendered"])
-        assert v["math_errors"] == 0, name
         raw = RAW_TEX.findall(v["text"])
         assert not raw, (name, raw[:5])
+        assert not v["math_unrendered"], (name, v["math_unrendered"])
+        assert v["math_errors"] == 0, name
+    assert visits["equations.html"]["math"] > 10
+    assert visits["fig05.html"]["math"] > 0      # a notebook's computed markdown holds math too
 
 
 def test_search_finds_a_figure(browser, server):
