@@ -35,9 +35,11 @@ SITE = BUILD / "html"
 SCREENSHOTS = BUILD / "screenshots"
 FLAGS = ["--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
          "--disable-background-networking", "--disable-component-update", "--disable-sync"]
-# a figure page of the paper, its title words as a reader would type them, and a result id
+# a figure page of the paper; words of a figure's name as a reader would type them, and the
+# page search must list first (Fig. 17: "roll error surface of the Gyro MEMS, acceleration
+# sensitivity only"); a result id
 FIGURE_PAGE = "fig11"
-FIGURE_QUERY = "roll error surface MEMS"
+FIGURE_QUERY, FIGURE_FOUND = "MEMS acceleration sensitivity surface", "fig17"
 RESULT_ID = "fig08.mems.scale"
 
 # What a page shows after load, read in the page: every link, every id, every image, the math.
@@ -254,12 +256,14 @@ def test_search_finds_a_figure(browser, server):
     errors = []
     page.on("console", lambda m: m.type == "error" and errors.append(m.text))
     page.goto(server + "search.html?q=" + FIGURE_QUERY.replace(" ", "+"))
-    page.wait_for_selector("#search-results ul.search li", timeout=20000)
+    # Sphinx's search retitles its results "Search Results" once it has listed them all
+    page.wait_for_function("() => (document.querySelector('#search-results h2') || {})"
+                           ".innerText === 'Search Results'", timeout=20000)
     hits = page.eval_on_selector_all("#search-results ul.search li a",
                                      "els => els.map(a => a.getAttribute('href'))")
     page.close()
     assert not errors
-    assert any(urlsplit(h).path == f"{FIGURE_PAGE}.html" for h in hits), hits
+    assert hits and urlsplit(hits[0]).path == f"{FIGURE_FOUND}.html", hits
 
 
 def test_screenshots(browser, server):
