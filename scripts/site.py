@@ -238,7 +238,7 @@ def comparison_page(root: Path, pages: list[Page]) -> str:
             else:
                 cells.append(f'<td class="col-{html.escape(c, quote=True)}">{html.escape(value)}</td>')
         body.append(f'<tr id="{html.escape(rid, quote=True)}">' + "".join(cells) + "</tr>")
-    table = ('<div class="comparison-table"><table class="table">'
+    table = ('<div class="comparison-table"><table>'
              f"<thead><tr>{head}</tr></thead><tbody>" + "".join(body) + "</tbody></table></div>")
     return ("---\nhtml_theme.sidebar_secondary.remove: true\n---\n\n"
             f"# {title}\n\n{above}\n\n## The table\n\n"
