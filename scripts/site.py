@@ -21,10 +21,10 @@ the pages are built from what is committed, read by name from
 
 A new notebook in results/notebooks/ gets its page without an edit here. OUT/src/ is rewritten
 file by file only where a file changed, so Sphinx re-reads only the pages whose inputs changed.
-On failure OUT/html/index.html is removed, so that nothing half-built looks finished (and
+When a page's notebook went, OUT/html/ is built afresh. On failure OUT/html/index.html is removed, so that nothing half-built looks finished (and
 `make site` runs again).
 
-API: ``assemble(out) -> dict[str, bytes]`` (the source tree), ``sync(dest, files)``,
+API: ``assemble(root) -> dict[str, bytes]`` (the source tree), ``sync(dest, files)``,
 ``build(out) -> int`` (exit status), and the page builders ``notebook_page``,
 ``comparison_page``, ``equations_page``, ``landing_page``.
 """
@@ -36,6 +36,7 @@ import html
 import json
 import os
 import re
+import shutil
 import subprocess
 import sys
 from dataclasses import dataclass, field
@@ -400,9 +401,10 @@ def assemble(root: Path = ROOT) -> dict[str, bytes]:
     return files
 
 
-def sync(dest: Path, files: dict[str, bytes]) -> int:
-    """Write the files that changed, remove the ones that went; the number of changes."""
-    changed = 0
+def sync(dest: Path, files: dict[str, bytes]) -> tuple[int, int]:
+    """Write the files that changed, remove the ones that went; the numbers of files changed
+    and of pages removed."""
+    changed = removed = 0
     for rel, data in files.items():
         path = dest / rel
         if not path.exists() or path.read_bytes() != data:
@@ -415,19 +417,23 @@ def sync(dest: Path, files: dict[str, bytes]) -> int:
             if path.is_file() and rel not in files:
                 path.unlink()
                 changed += 1
+                removed += path.suffix in (".md", ".ipynb") and not rel.startswith("_extra/")
             elif path.is_dir() and not any(path.iterdir()):
                 path.rmdir()
-    return changed
+    return changed, removed
 
 
 def build(out: Path) -> int:
     src, html_dir = out / "src", out / "html"
     index = html_dir / "index.html"
     try:
-        changed = sync(src, assemble())
+        changed, removed = sync(src, assemble())
     except Exception:
         index.unlink(missing_ok=True)
         raise
+    if removed:     # Sphinx keeps the HTML of a page whose source went: start afresh
+        shutil.rmtree(html_dir, ignore_errors=True)
+        shutil.rmtree(out / "doctrees", ignore_errors=True)
     cmd = [sys.executable, "-m", "sphinx", "-b", "html", "-q", "-W", "--keep-going",
            "-d", str(out / "doctrees"), str(src), str(html_dir)]
     status = subprocess.run(cmd).returncode
