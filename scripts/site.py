@@ -21,8 +21,8 @@ the pages are built from what is committed, read by name from
 
 A new notebook in results/notebooks/ gets its page without an edit here. OUT/src/ is rewritten
 file by file only where a file changed, so Sphinx re-reads only the pages whose inputs changed.
-When a page's notebook went, OUT/html/ is built afresh. On failure OUT/html/index.html is removed, so that nothing half-built looks finished (and
-`make site` runs again).
+When a page's notebook went, OUT/html/ is built afresh. On failure OUT/html/index.html is
+removed, so that nothing half-built looks finished (and `make site` runs again).
 
 API: ``assemble(root) -> dict[str, bytes]`` (the source tree), ``sync(dest, files)``,
 ``build(out) -> int`` (exit status), and the page builders ``notebook_page``,
