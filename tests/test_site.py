@@ -74,6 +74,26 @@ class _Ids(HTMLParser):
         self.ids.update(v for k, v in attrs if k in ("id", "name") and v)
 
 
+class _RowLinks(HTMLParser):
+    """{row id: the pages its links point at} of the table rows that have an id."""
+    def __init__(self):
+        super().__init__()
+        self.rows, self.row = {}, None
+
+    def handle_starttag(self, tag, attrs):
+        attrs = dict(attrs)
+        if tag == "tr":
+            self.row = attrs.get("id")
+            if self.row:
+                self.rows[self.row] = []
+        elif tag == "a" and self.row and not attrs.get("href", "#").startswith("#"):
+            self.rows[self.row].append(attrs["href"])
+
+    def handle_endtag(self, tag):
+        if tag == "tr":
+            self.row = None
+
+
 class _Quiet(http.server.SimpleHTTPRequestHandler):
     """Serves the site silently, keeping every request it answered with an error, the
     browser's own (an icon it looks for) included."""
@@ -237,7 +257,13 @@ def test_every_result_id_has_an_anchor_and_links_its_figure(visits, site):
         own = [h for h in visits[fig]["links"] if h.startswith("comparison.html#")]
         for href in own:
             assert href.split("#", 1)[1] in rows, href
-    assert f"{RESULT_ID.split('.')[0]}.html" in comparison["links"]
+    # every row links a page of the site (its figure's, or the study its note names)
+    parser = _RowLinks()
+    parser.feed((site / "comparison.html").read_text())
+    assert set(parser.rows) == set(rows)
+    unlinked = [i for i, hrefs in parser.rows.items() if not any(h.endswith(".html") for h in hrefs)]
+    assert not unlinked, f"rows linking no page: {unlinked}"
+    assert f"{RESULT_ID.split('.')[0]}.html" in parser.rows[RESULT_ID]
 
 
 def test_math_is_rendered(visits):
