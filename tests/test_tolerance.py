@@ -213,3 +213,15 @@ def test_settle_names_missing_and_new_outputs_and_leaves_them(repo):
     assert {r["path"]: r["verdict"] for r in records} == {"results/fig15.csv": "missing",
                                                           "results/extra.csv": "new"}
     assert not (root / "results/fig15.csv").exists()
+
+
+def test_roundoff_agreements_are_reported_below_the_floor_not_by_their_digits():
+    from gyro_attitude.report.allan import agreement_text
+    # 1.5e-10 on one machine, 3e-8 under directed rounding: both are round-off, both read 0
+    for noise in (0.0, 1.5e-10, 1.5e-10 * (1 + 1e-12), 3.2e-8):
+        assert tolerance.roundoff(noise) == 0.0
+        assert agreement_text(noise) == "below 1e-06 (round-off)"
+    assert tolerance.roundoff(2e-6) == 2e-6 and agreement_text(0.031) == "3.1e-02"
+    for bad in (-1e-9, float("nan")):
+        with pytest.raises(ValueError, match="rel_diff"):
+            tolerance.roundoff(bad)

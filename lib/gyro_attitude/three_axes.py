@@ -78,7 +78,8 @@ from .units import DEG, RAD
 __all__ = ["AXIS_NAMES", "SOURCES", "DEFAULT_RATES_DPS", "GIMBAL_RATES_DPS", "HOLDS_RATIO",
            "PARTLY_RATIO", "ROTATION_RTOL", "is_random", "axis_profile", "rotation_error_deg",
            "QuatRun", "quaternion_run", "excited_final_errors", "AxisComparison",
-           "ZERO_LEVEL_DEG", "GIMBAL_LOCK_TOL_DEG", "compare_axes", "max_ratio", "AxisHistories", "axis_histories",
+           "ZERO_LEVEL_DEG", "GIMBAL_LOCK_TOL_DEG", "compare_axes", "max_ratio", "AxisHistories",
+           "axis_histories",
            "GimbalStudy",
            "gimbal_study"]
 

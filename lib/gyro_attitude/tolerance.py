@@ -42,6 +42,8 @@ API
 ---
 RTOL, ATOL, IMAGE_RMS_TOL
     The tolerance, as above.
+ROUNDOFF_REL, roundoff
+    The size below which a reported agreement is round-off, and a value floored to 0 below it.
 Difference
     The verdict of one comparison: ``within`` and the largest difference seen, told.
 compare_numbers
@@ -73,13 +75,19 @@ from typing import Any
 
 import numpy as np
 
-__all__ = ["RTOL", "ATOL", "IMAGE_RMS_TOL", "Difference", "compare_numbers", "compare_text",
+__all__ = ["RTOL", "ATOL", "IMAGE_RMS_TOL", "ROUNDOFF_REL", "roundoff", "Difference",
+           "compare_numbers", "compare_text",
            "compare_csv", "compare_png", "compare_svg", "compare_notebook", "compare_output",
            "SUFFIXES"]
 
 RTOL = 1e-7
 ATOL = 1e-12
 IMAGE_RMS_TOL = 0.5
+# A reported agreement of two float64 computations of one quantity (simulation vs closed form,
+# ADEV with and without a constant bias) below this relative size is round-off: it is reported
+# as "below ROUNDOFF_REL", never by its digits, which differ by machine (1.5e-10 on one, 3e-8
+# under directed rounding).
+ROUNDOFF_REL = 1e-6
 
 # A number standing on its own: not part of a word or id ("fig05", "p1a2b3c4d5"), with its sign.
 _NUMBER = re.compile(r"(?<![\w.])[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?(?![\w.])")
@@ -87,6 +95,19 @@ _NUMBER = re.compile(r"(?<![\w.])[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?(?![\w
 # they follow
 # the coordinates, so they are matched by order of first appearance, not by value
 _SVG_ID = re.compile(r"\b([pmh][0-9a-f]{10})\b")
+
+
+def roundoff(rel_diff: float, floor: float = ROUNDOFF_REL) -> float:
+    """A reported relative agreement: 0.0 when it is below ``floor`` (round-off), else itself.
+
+    Raises
+    ------
+    ValueError
+        If rel_diff is negative or NaN.
+    """
+    if not rel_diff >= 0:
+        raise ValueError(f"rel_diff: must be >= 0, got {rel_diff!r}")
+    return 0.0 if rel_diff < floor else float(rel_diff)
 
 
 @dataclass(frozen=True)

@@ -38,10 +38,11 @@ from matplotlib.ticker import LogFormatter, LogLocator, NullFormatter
 
 from ..allan import (ARW_TAU_RANGE_S, BIAS_INSTABILITY_FACTOR, READ_TAU_S, TERM_UNITS,
                      TARGET_TOLERANCE, VISIBLE_SHARE, GyroCheck)
+from ..tolerance import ROUNDOFF_REL, roundoff
 from .style import OKABE_ITO, PUBLISHED_STYLE, gyro_colour
 
 __all__ = ["TERM_LABELS", "TERM_SYMBOLS", "TERM_ROW_PREFIX", "log_axes", "ident", "fmt",
-           "conditions_text",
+           "agreement_text", "conditions_text",
            "check_rows", "check_markdown", "draw_check", "plot_adev"]
 
 TERM_LABELS = {"angle_random_walk": "angle random walk N",
@@ -107,6 +108,12 @@ def log_axes(ax, x: bool = True, y: bool = True) -> None:
 def ident(name: str) -> str:
     """A gyro's name in result names: lower case, anything but [a-z0-9_-] as "_"."""
     return re.sub(r"[^a-z0-9_-]+", "_", name.lower()).strip("_") or "gyro"
+
+
+def agreement_text(rel_diff: float) -> str:
+    """A relative agreement in words: its value, or "below 1e-06 (round-off)"."""
+    r = roundoff(rel_diff)
+    return f"below {ROUNDOFF_REL:g} (round-off)" if r == 0.0 else fmt(r, ".1e")
 
 
 def fmt(v: float, spec: str = ".3g") -> str:
@@ -178,9 +185,12 @@ def check_rows(checks: Iterable[GyroCheck]) -> list[dict]:
         add("max_abs_z", c.max_abs_z, "1")
         if c.bias is not None:
             add("bias", c.bias.bias_dps, "deg/s")
-            add("bias_mean_removed_max_rel_diff", c.bias.max_rel_diff_mean_removed, "1")
-            add("bias_kept_max_rel_diff", c.bias.max_rel_diff_angle_kept, "1")
-            add("bias_only_adev_max", c.bias.bias_only_adev_max_dps, "deg/s")
+            # round-off agreements are written as 0 below ROUNDOFF_REL: their digits are noise
+            add("bias_mean_removed_max_rel_diff", roundoff(c.bias.max_rel_diff_mean_removed),
+                "1")
+            add("bias_kept_max_rel_diff", roundoff(c.bias.max_rel_diff_angle_kept), "1")
+            add("bias_only_adev_max", abs(c.bias.bias_dps)
+                * roundoff(c.bias.bias_only_adev_max_dps / abs(c.bias.bias_dps)), "deg/s")
     return rows
 
 
@@ -241,9 +251,10 @@ def check_markdown(checks: Sequence[GyroCheck]) -> str:
             lines.append(
                 f"- {c.name}: B = {fmt(b.bias_dps, '.4g')} deg/s in the record. ADEV of the "
                 f"mean-removed output vs the random terms alone: max relative difference "
-                f"{fmt(b.max_rel_diff_mean_removed, '.1e')}; ADEV of the integrated angle with B "
-                f"kept: {fmt(b.max_rel_diff_angle_kept, '.1e')}; a bias-only record has ADEV at "
-                f"most {fmt(b.bias_only_adev_max_dps, '.1e')} deg/s (round-off).")
+                f"{agreement_text(b.max_rel_diff_mean_removed)}; ADEV of the integrated angle "
+                f"with B kept: {agreement_text(b.max_rel_diff_angle_kept)}; a bias-only record "
+                "has ADEV "
+                f"{agreement_text(b.bias_only_adev_max_dps / abs(b.bias_dps))} of B.")
         invisible = all(c.bias.max_rel_diff_angle_kept < 1e-6 for c in shown)
         lines.append("")
         lines.append(

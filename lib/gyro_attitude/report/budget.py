@@ -48,7 +48,7 @@ from ..sensors import (accel_sensitivity_rps_per_ms2, bias_rps, flicker_adev_rip
                        scale_factor_error)
 from ..units import RAD
 from .allan import conditions_text as allan_conditions
-from .allan import draw_check, fmt, ident, log_axes
+from .allan import agreement_text, draw_check, fmt, ident, log_axes
 from . import results as _results
 from .style import SOURCE_COLOURS, gyro_colour
 
@@ -247,7 +247,7 @@ def budget_markdown(b: Budget) -> str:
     if det_dev:
         lines.append(f"- Deterministic {'error (of the clipped rate)' if saturated else 'sources'}"
                      f": simulation and closed form agree to a relative "
-                     f"{fmt(max(det_dev), '.1e')} at every simulated horizon"
+                     f"{agreement_text(max(det_dev))} at every simulated horizon"
                      + (" (single-axis rotations commute, so the closed forms are exact)."
                         if b.conventions.disturbed_axes == (0,) else
                         " (three disturbed axes: the closed forms are first order only).")

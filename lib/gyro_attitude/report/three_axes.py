@@ -386,7 +386,8 @@ def plot_axes_comparison(comparisons: Mapping[str, AxisComparison],
                        color=AXIS_COLOURS[an],
                        label=f"rate on {an}, {an} error" if (i == 0 and first) else None)
             exp = expected[:, i]
-            ax.hlines(np.where(exp > ZERO_LEVEL_DEG, exp, np.nan), x - 1.6 * w, x + 1.6 * w, color="black",
+            ax.hlines(np.where(exp > ZERO_LEVEL_DEG, exp, np.nan), x - 1.6 * w, x + 1.6 * w,
+                      color="black",
                       lw=1.2, label=("closed form (first order; noise: std)"
                                      if (i == 0 and first) else None))
             ax.set_yscale("log")
