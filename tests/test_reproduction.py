@@ -133,7 +133,7 @@ def test_breakdown_on_paper_rows_use_the_papers_ids_and_conditions():
     run = paper.figure_run("fig08", SimOptions(seed=8))
     res = reproduction.run_figure(run)
     rows = _rows(res)
-    assert {r["conditions"] for r in rows.values()} == {show.CONDITIONS_PAPER}
+    assert {r["conditions"] for r in rows.values()} == {show.PAPER_CONDITIONS}
     # fig08 at face value, all three axes disturbed: the scale-factor error alone is
     # -10 deg/s x 1 % x 10 s = -1 deg (rotation about the roll axis only: no coupling)
     assert_allclose(rows["fig08.mems.scale"]["value"], -1.0, rtol=1e-9)

@@ -67,6 +67,7 @@ from typing import Callable, Mapping, Sequence
 import numpy as np
 
 from . import closed_form, paper
+from . import results_contract as contract
 from ._validate import check_positive
 from .experiment import SimOptions
 from .sensors import Conventions, ErrorSources, GyroSpec, get_gyro
@@ -1052,21 +1053,21 @@ def _bias(fig, g):
 
 
 def _sigma(fig, g):
-    return paper.result_id(fig, g, "noise") + ".sigma_closed_form"
+    return contract.sigma_name(paper.result_id(fig, g, "noise"))
 
 
 _BREAKDOWN = (("fig05", "MEMS"), ("fig06", "FOG"), ("fig07", "laser"))
 _SURFACE_P50 = {"FOG": paper.result_id("fig12", "FOG", "all", "rate", 50.0),
                 "laser": paper.result_id("fig13", "laser", "all", "rate", 50.0)}
 _OPTICAL = {"FOG": ("fig06", "FOG"), "laser": ("fig07", "laser")}
-THREE_AXES_MAX = "three_axes.max_ratio"
-THREE_AXES_ROTATION_SUFFIX = ".no_noise.10dps.rotation_ratio"
-_FIG3 = {g: f"fig03.{g.lower()}.deviation_std" for g in ("MEMS", "FOG", "laser")}
+THREE_AXES_MAX = contract.THREE_AXES_MAX_RATIO
+_FIG3 = {g: contract.model_output_name("fig03", g, "deviation_std")
+         for g in paper.figure("fig03").gyros}
 # the rule of each claim: an "~n orders" claim holds within +-0.5 of n; "comparable" means
 # within one order; the three axes agree within a factor 1.5 (holds) or 3 (partly)
 ORDERS_TOL = 0.5
 COMPARABLE_ORDERS = 1.0
-THREE_AXES_HOLDS, THREE_AXES_PARTLY = 1.5, 3.0
+THREE_AXES_HOLDS, THREE_AXES_PARTLY = contract.THREE_AXES_HOLDS, contract.THREE_AXES_PARTLY
 
 
 def claim_verdicts(values: Mapping[str, float]) -> dict[str, ClaimVerdict]:
@@ -1132,8 +1133,7 @@ def claim_verdicts(values: Mapping[str, float]) -> dict[str, ClaimVerdict]:
     put("claim.scale_one_order",
         tuple(_SURFACE_P50.values()) + tuple(x for p in opt.values() for x in p), scale_one)
 
-    rot = [v[k] for k in v if k.startswith("three_axes.")
-           and k.endswith(THREE_AXES_ROTATION_SUFFIX) and np.isfinite(v[k])]
+    rot = [v[k] for k in v if contract.is_claim_rotation_ratio(k) and np.isfinite(v[k])]
 
     def three():
         mr = v[THREE_AXES_MAX]

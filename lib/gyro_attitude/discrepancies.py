@@ -12,7 +12,8 @@ gyro_attitude.report.comparison writes the sentences.
 API
 ---
 PAPER_CONDITIONS, Reproduced, read_results, paper_values, claim_inputs
-    Results rows with their conditions; the values run under the paper's conditions.
+    Results rows with their conditions; the values run under the paper's conditions
+    (gyro_attitude.results_contract, re-exported).
 ImpliedParameter, implied_parameters
     The B, S or dK/K each single-source number implies under the explanation.
 NoiseDeviation, noise_deviations, NoiseSummary, noise_summary
@@ -33,85 +34,17 @@ from pathlib import Path
 from typing import Mapping
 
 import numpy as np
-import pandas as pd
 
 from . import comparison as cmp
 from . import paper
+from .results_contract import (PAPER_CONDITIONS, Reproduced, claim_inputs, paper_values,
+                               read_results)
 from .sensors import NOISE_CONVENTIONS, get_gyro, span_dps
 
 __all__ = ["PAPER_CONDITIONS", "Reproduced", "read_results", "paper_values", "claim_inputs",
            "ImpliedParameter", "implied_parameters", "NoiseDeviation", "noise_deviations",
            "NoiseSummary", "noise_summary", "Fig11Analysis", "fig11_analysis", "FaceRatios",
            "face_ratios", "Study", "study"]
-
-PAPER_CONDITIONS = "paper"   # the `conditions` of a row run under the paper's conditions
-
-
-@dataclass(frozen=True)
-class Reproduced:
-    """One results row.
-
-    Attributes
-    ----------
-    quantity : str
-    value : float
-    unit : str
-    conditions : str or None
-        "paper", "off-paper: <what differed>", or None when the file has no conditions column.
-    path : str
-        The file it came from.
-    """
-
-    quantity: str
-    value: float
-    unit: str
-    conditions: str | None
-    path: str
-
-    @property
-    def under_paper_conditions(self) -> bool:
-        return self.conditions == PAPER_CONDITIONS
-
-
-def read_results(results_dir: "str | Path") -> dict[str, Reproduced]:
-    """Every row of every results_dir/*.csv whose first columns are quantity, value.
-
-    Non-numeric values are skipped; a later file's row replaces an earlier one of the same
-    quantity (files in sorted order).
-    """
-    out = {}
-    for path in sorted(Path(results_dir).glob("*.csv")):
-        frame = pd.read_csv(path, dtype=str, keep_default_na=False)
-        if list(frame.columns[:2]) != ["quantity", "value"]:
-            continue
-        has_cond = "conditions" in frame.columns
-        for r in frame.to_dict("records"):
-            try:
-                v = float(r["value"])
-            except ValueError:
-                continue
-            out[r["quantity"]] = Reproduced(r["quantity"], v, r.get("unit", ""),
-                                            r["conditions"] if has_cond else None, str(path))
-    return out
-
-
-def paper_values(reproduced: Mapping[str, Reproduced]) -> dict[str, float]:
-    """quantity -> value for the rows run under the paper's conditions only."""
-    return {q: r.value for q, r in reproduced.items() if r.under_paper_conditions}
-
-
-def claim_inputs(reproduced: Mapping[str, Reproduced]) -> dict[str, float]:
-    """The values the claims are judged on.
-
-    The rows run under the paper's conditions, and the three-axes study's rows (its file has
-    no conditions column: it is not one of the paper's figures, and the claim it tests states
-    no conditions of its own).
-    """
-    out = paper_values(reproduced)
-    out.update({q: r.value for q, r in reproduced.items()
-                if q.startswith("three_axes.") and r.conditions is None})
-    return out
-
 
 # --------------------------------------------------------------------------- implied parameters
 

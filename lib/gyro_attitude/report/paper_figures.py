@@ -5,10 +5,11 @@ Every function reads result fields (gyro_attitude.reproduction) and the paper's 
 
 API
 ---
-CONDITIONS_PAPER
-    The `conditions` value of a result row from a run under the paper's conditions.
+PAPER_CONDITIONS
+    The `conditions` value of a result row from a run under the paper's conditions
+    (results_contract.PAPER_CONDITIONS, re-exported).
 conditions_label
-    "paper", or "off-paper: <what differed>".
+    "paper", or "off-paper: <what differed>" (results_contract.conditions_label of the run).
 result_rows
     The rows of results/figNN.csv (quantity, value, unit, conditions).
 write_results
@@ -33,32 +34,22 @@ from .._validate import grid_index
 from ..experiment import SimOptions
 from ..paper import FigureRun
 from ..reproduction import BreakdownResult, ModelOutputResult, SurfaceResult
-from . import results as results_io
+from .. import results_contract as contract
 from .style import (EXPLAINED_STYLE, GYRO_COLOURS, OKABE_ITO, SOURCE_COLOURS, SOURCE_LABELS,
                     mark_published, savefig)
 
-__all__ = ["CONDITIONS_PAPER", "conditions_label", "result_rows", "write_results", "plot",
+__all__ = ["PAPER_CONDITIONS", "conditions_label", "result_rows", "write_results", "plot",
            "save", "paper_text", "run_text", "what_we_see", "RESULT_COLUMNS"]
 
-CONDITIONS_PAPER = "paper"
-RESULT_COLUMNS = ("quantity", "value", "unit", "conditions")
+PAPER_CONDITIONS = contract.PAPER_CONDITIONS
+RESULT_COLUMNS = contract.RESULT_COLUMNS
 N_SIGMA = 3.0
 GYRO_TEXT = {"MEMS": "Gyro MEMS", "FOG": "FOG", "laser": "Gyro laser"}
 
 
-def _fmt_value(v) -> str:
-    if isinstance(v, float):
-        return f"{v:g}"
-    if isinstance(v, tuple):
-        return repr(tuple(str(a) if isinstance(a, str) else a for a in v))
-    return str(v)
-
-
 def conditions_label(run: FigureRun) -> str:
     """"paper" for a run under the paper's conditions and the defaults, else what differed."""
-    if run.matches_paper:
-        return CONDITIONS_PAPER
-    return "off-paper: " + "; ".join(f"{k} = {_fmt_value(v)}" for k, v in run.differences.items())
+    return contract.conditions_label(run.differences)
 
 
 # --------------------------------------------------------------------------- rows
@@ -71,7 +62,7 @@ def result_rows(result) -> list[dict]:
     """The rows a figure notebook writes.
 
     Breakdown: each panel's final roll error under its result id, and for noisy panels the
-    closed-form noise sigma (id + ".sigma_closed_form"). Surface: the final error at each
+    closed-form noise sigma (results_contract.sigma_name). Surface: the final error at each
     published point that the run swept, plus the largest |final error|, where it is, and the
     largest distance from the closed form. Fig. 3: per gyro the mean output and the mean and std
     of output - input. Every row carries conditions_label(run).
@@ -83,11 +74,11 @@ def result_rows(result) -> list[dict]:
     rows = []
     if isinstance(result, ModelOutputResult):
         for g in run.gyros:
-            rows += [_row(paper.figure_quantity(fig, g, "output_mean"),
+            rows += [_row(contract.model_output_name(fig, g, "output_mean"),
                           result.output_mean_dps[g], "deg/s", cond),
-                     _row(paper.figure_quantity(fig, g, "deviation_mean"),
+                     _row(contract.model_output_name(fig, g, "deviation_mean"),
                           result.deviation_mean_dps[g], "deg/s", cond),
-                     _row(paper.figure_quantity(fig, g, "deviation_std"),
+                     _row(contract.model_output_name(fig, g, "deviation_std"),
                           result.deviation_std_dps[g], "deg/s", cond)]
         return rows
     if isinstance(result, BreakdownResult):
@@ -95,7 +86,7 @@ def result_rows(result) -> list[dict]:
             rid = paper.result_id(fig, run.gyro, key)
             rows.append(_row(rid, result.final_deg(key), "deg", cond))
             if key in result.noise_sigma_deg:
-                rows.append(_row(rid + ".sigma_closed_form", result.noise_sigma_deg[key][-1],
+                rows.append(_row(contract.sigma_name(rid), result.noise_sigma_deg[key][-1],
                                  "deg", cond))
         return rows
     if isinstance(result, SurfaceResult):
@@ -107,11 +98,11 @@ def result_rows(result) -> list[dict]:
                                  result.final_at(p.x), "deg", cond))
         final = result.final_deg
         i = int(np.argmax(np.abs(final)))
-        rows += [_row(paper.figure_quantity(fig, run.gyro, "max_abs_final"), abs(final[i]),
+        rows += [_row(contract.surface_name(fig, run.gyro, "max_abs_final"), abs(final[i]),
                       "deg", cond),
-                 _row(paper.figure_quantity(fig, run.gyro, "argmax_abs_final"), result.x[i],
+                 _row(contract.surface_name(fig, run.gyro, "argmax_abs_final"), result.x[i],
                       spec.sweep_unit, cond),
-                 _row(paper.figure_quantity(fig, run.gyro, "max_abs_minus_closed_form"),
+                 _row(contract.surface_name(fig, run.gyro, "max_abs_minus_closed_form"),
                       np.max(np.abs(final - result.closed_form_final_deg)), "deg", cond)]
         return rows
     raise ValueError(f"result: not a figure result, got {type(result).__name__}")
@@ -119,7 +110,7 @@ def result_rows(result) -> list[dict]:
 
 def write_results(path, result):
     """Write result_rows(result) to a CSV (atomically)."""
-    return results_io.write_table(path, result_rows(result), RESULT_COLUMNS)
+    return contract.write_table(path, result_rows(result), RESULT_COLUMNS)
 
 
 # --------------------------------------------------------------------------- plots
@@ -315,7 +306,7 @@ def run_text(run: FigureRun) -> Markdown:
         lines.append("These are the paper's conditions with the library's defaults: the results "
                      "below are written under the paper's ids and enter the comparison table.")
     else:
-        lines.append("**Off the paper's conditions** (" + conditions_label(run)[11:] + "): the "
+        lines.append("**Off the paper's conditions** (" + conditions_label(run)[len(contract.OFF_PAPER_PREFIX):] + "): the "
                      "results are marked `off-paper` in the results file, the published values "
                      "are not drawn, and the comparison table does not use them.")
     return Markdown("\n\n".join(lines))

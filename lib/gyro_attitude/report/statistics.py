@@ -26,6 +26,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 
 from ..experiment import SimOptions
+from ..results_contract import NOISE_STATISTICS_PREFIX, statistics_name
 from .. import paper
 from ..sensors import resolve_gyro
 from ..statistics import CHANNEL_NAMES, NoiseStudy
@@ -34,7 +35,7 @@ from .style import fixed_layout, gyro_colour
 __all__ = ["time_tag", "conditions_text", "noise_rows", "noise_markdown",
            "plot_envelopes"]
 
-PREFIX = "noise_statistics"
+PREFIX = NOISE_STATISTICS_PREFIX
 # SimOptions fields stated one by one in conditions_text (the rest are Conventions fields)
 _SIM_FIELDS = ("fs_hz", "minor_steps", "taylor_order", "coning", "seed")
 
@@ -82,29 +83,33 @@ def noise_rows(studies: Mapping[str, NoiseStudy], prefix: str = PREFIX) -> list[
     """
     rows: list[dict] = []
     for name, st in studies.items():
-        p = f"{prefix}.{name.lower()}"
+        def q(*parts):
+            return statistics_name(*parts, gyro=name, prefix=prefix)
         for c in st.checks:
             t = time_tag(c.t_s)
-            rows += [dict(quantity=f"{p}.std_{t}", value=c.std_deg, unit="deg"),
-                     dict(quantity=f"{p}.std_{t}_closed_form", value=c.closed_form_deg,
+            rows += [dict(quantity=q(f"std_{t}"), value=c.std_deg, unit="deg"),
+                     dict(quantity=q(f"std_{t}_closed_form"), value=c.closed_form_deg,
                           unit="deg"),
-                     dict(quantity=f"{p}.ratio_{t}", value=c.ratio, unit="1")]
+                     dict(quantity=q(f"ratio_{t}"), value=c.ratio, unit="1")]
         last, exc = st.last, st.exceedance
         t, k = time_tag(last.t_s), f"{exc.k:g}sigma"
-        rows += [dict(quantity=f"{p}.ratio", value=last.ratio, unit="1"),
-                 dict(quantity=f"{p}.mean_{t}", value=last.mean_deg, unit="deg"),
-                 dict(quantity=f"{p}.mean_{t}_bound", value=last.mean_bound_deg, unit="deg"),
-                 dict(quantity=f"{p}.exceed_{k}_count", value=exc.count, unit="realisations"),
-                 dict(quantity=f"{p}.exceed_{k}_fraction", value=exc.fraction, unit="1")]
+        rows += [dict(quantity=q("ratio"), value=last.ratio, unit="1"),
+                 dict(quantity=q(f"mean_{t}"), value=last.mean_deg, unit="deg"),
+                 dict(quantity=q(f"mean_{t}_bound"), value=last.mean_bound_deg, unit="deg"),
+                 dict(quantity=q(f"exceed_{k}_count"), value=exc.count, unit="realisations"),
+                 dict(quantity=q(f"exceed_{k}_fraction"), value=exc.fraction, unit="1")]
     if studies:
         first = next(iter(studies.values()))
         c, exc = first.checks[0], first.exceedance
-        rows += [dict(quantity=f"{prefix}.n_realisations", value=first.envelope.n_realisations,
+
+        def q0(part):
+            return statistics_name(part, prefix=prefix)
+        rows += [dict(quantity=q0("n_realisations"), value=first.envelope.n_realisations,
                       unit="realisations"),
-                 dict(quantity=f"{prefix}.level", value=first.level, unit="1"),
-                 dict(quantity=f"{prefix}.ratio_lo", value=c.ratio_lo, unit="1"),
-                 dict(quantity=f"{prefix}.ratio_hi", value=c.ratio_hi, unit="1"),
-                 dict(quantity=f"{prefix}.exceed_{exc.k:g}sigma_expected", value=exc.expected,
+                 dict(quantity=q0("level"), value=first.level, unit="1"),
+                 dict(quantity=q0("ratio_lo"), value=c.ratio_lo, unit="1"),
+                 dict(quantity=q0("ratio_hi"), value=c.ratio_hi, unit="1"),
+                 dict(quantity=q0(f"exceed_{exc.k:g}sigma_expected"), value=exc.expected,
                       unit="1")]
     return rows
 

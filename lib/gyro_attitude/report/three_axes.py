@@ -2,16 +2,16 @@
 
 Presentation of gyro_attitude.three_axes (equations T1-T3 there). The rows and the text read
 the fields of the results (AxisComparison, AxisHistories, GimbalStudy); every number in the
-text is computed from them. results/three_axes.csv keeps its quantity names: the comparison
-table reads ``three_axes.max_ratio`` and the rows ending in ``.no_noise.10dps.rotation_ratio``
-by name.
+text is computed from them. The quantity names of results/three_axes.csv are built by
+gyro_attitude.results_contract (three_axes_name, three_axes_max_ratio_name), which the
+comparison reads them back with.
 
 API
 ---
 SOURCE_LABELS, AXIS_COLOURS, HISTORY_TIMES_S
     Labels of the source sets, colours of the axes, the times the histories are read at.
 rate_tag
-    "10dps": the tag of a rate in the quantity names.
+    "10dps": the tag of a rate in the quantity names (results_contract.rate_tag).
 gimbal_summary
     Largest Euler-channel and rotation-angle errors and jumps of one gimbal-lock run.
 axes_rows, history_rows, gimbal_rows
@@ -33,8 +33,12 @@ import matplotlib.pyplot as plt
 import numpy as np
 from scipy import special
 
-from ..three_axes import (AXIS_NAMES, HOLDS_RATIO, PARTLY_RATIO, ROTATION_RTOL, AxisComparison,
-                          AxisHistories, GimbalStudy, max_ratio)
+from ..results_contract import THREE_AXES_HOLDS as HOLDS_RATIO
+from ..results_contract import THREE_AXES_PARTLY as PARTLY_RATIO
+from ..results_contract import (THREE_AXES_PREFIX, rate_tag, three_axes_max_ratio_name,
+                                three_axes_name)
+from ..three_axes import (AXIS_NAMES, ROTATION_RTOL, AxisComparison, AxisHistories,
+                          GimbalStudy, max_ratio)
 from .statistics import conditions_text
 from .style import OKABE_ITO, fixed_layout
 
@@ -43,18 +47,13 @@ __all__ = ["SOURCE_LABELS", "AXIS_COLOURS", "HISTORY_TIMES_S", "rate_tag", "Gimb
            "three_axes_markdown", "plot_axes_comparison", "plot_axis_histories",
            "plot_gimbal_lock"]
 
-PREFIX = "three_axes"
+PREFIX = THREE_AXES_PREFIX
 SOURCE_LABELS = {"bias": "bias only", "accel": "accel. only", "noise": "noise only",
                  "scale_factor": "scale factor only", "no_noise": "all but noise",
                  "all": "all errors"}
 AXIS_COLOURS = {"roll": OKABE_ITO["orange"], "pitch": OKABE_ITO["sky"],
                 "yaw": OKABE_ITO["purple"]}
 HISTORY_TIMES_S = (2.0, 4.0, 6.0, 8.0, 10.0)
-
-
-def rate_tag(rate_dps: float) -> str:
-    """The tag of a rate in a quantity name: 10.0 -> "10dps"."""
-    return f"{rate_dps:g}dps"
 
 
 def axes_rows(comparisons: Mapping[str, AxisComparison], prefix: str = PREFIX,
@@ -74,7 +73,6 @@ def axes_rows(comparisons: Mapping[str, AxisComparison], prefix: str = PREFIX,
     rows: list[dict] = []
     n_real = None
     for name, c in comparisons.items():
-        g = f"{prefix}.{name.lower()}"
         for s in c.sources:
             f = c.final_deg[s]
             lev = c.level_deg(s)
@@ -82,33 +80,34 @@ def axes_rows(comparisons: Mapping[str, AxisComparison], prefix: str = PREFIX,
             det = c.is_deterministic(s)
             rot = c.rotation_deg(s) if det else None
             for i, r in enumerate(c.rates_dps):
-                p = f"{g}.{s}.{rate_tag(r)}"
+                def q(*parts):
+                    return three_axes_name(name, s, r, *parts, prefix=prefix)
                 for a, an in enumerate(AXIS_NAMES):
-                    rows.append(dict(quantity=f"{p}.{an}", value=float(f[0, i, a]), unit="deg"))
+                    rows.append(dict(quantity=q(an), value=float(f[0, i, a]), unit="deg"))
                     if f.shape[0] > 1:
-                        rows.append(dict(quantity=f"{p}.{an}.rms", value=float(lev[i, a]),
+                        rows.append(dict(quantity=q(an, "rms"), value=float(lev[i, a]),
                                          unit="deg"))
                         n_real = f.shape[0]
                     if det:
-                        rows.append(dict(quantity=f"{p}.{an}.rotation", value=float(rot[i, a]),
+                        rows.append(dict(quantity=q(an, "rotation"), value=float(rot[i, a]),
                                          unit="deg"))
                 if np.isfinite(ratio[i]):
-                    rows.append(dict(quantity=f"{p}.ratio", value=float(ratio[i]), unit="1"))
+                    rows.append(dict(quantity=q("ratio"), value=float(ratio[i]), unit="1"))
                 if det and rot[i].max() > 0:
-                    rows.append(dict(quantity=f"{p}.rotation_ratio",
+                    rows.append(dict(quantity=q("rotation_ratio"),
                                      value=float(c.rotation_ratio(s)[i]), unit="1"))
-                rows.append(dict(quantity=f"{p}.closed_form", value=float(c.expected_deg[s][i]),
+                rows.append(dict(quantity=q("closed_form"), value=float(c.expected_deg[s][i]),
                                  unit="deg"))
     first = next(iter(comparisons.values()))
-    rows.append(dict(quantity=f"{prefix}.max_ratio",
+    rows.append(dict(quantity=three_axes_max_ratio_name(prefix=prefix),
                      value=max_ratio(comparisons, "all", headline_rate_dps)[0], unit="1"))
     if "no_noise" in first.final_deg:
-        rows.append(dict(quantity=f"{prefix}.max_ratio_no_noise",
+        rows.append(dict(quantity=three_axes_max_ratio_name("no_noise", prefix),
                          value=max_ratio(comparisons, "no_noise", headline_rate_dps)[0],
                          unit="1"))
     for r in first.rates_dps:
         if not np.isclose(r, headline_rate_dps):
-            rows.append(dict(quantity=f"{prefix}.max_ratio_{rate_tag(r)}",
+            rows.append(dict(quantity=three_axes_max_ratio_name(rate_tag(r), prefix),
                              value=max_ratio(comparisons, "all", r)[0], unit="1"))
     if n_real is not None:
         rows.append(dict(quantity=f"{prefix}.n_realisations", value=n_real,
