@@ -281,10 +281,19 @@ def test_explanation_is_chosen_by_the_criterion_and_draws_its_closed_form():
     e = cmp.explanation()
     assert e is cmp.explanation()                     # cached
     ch = e.choice
-    # H3 and H4 tie on hits with one free factor each; leave-one-out decides
+    # H3 and H4 tie on hits with one free factor each; leave-one-out ranks them, but only
+    # through the numbers neither predicts: without those they are indistinguishable
     assert set(ch.tied) == {H3.name, H4.name}
-    assert ch.decided_by == "leave-one-out error"
+    assert ch.decided_by == "indistinguishable" and not ch.distinguished
     assert ch.winner == min(ch.loo_error, key=ch.loo_error.get) == e.hypothesis.name
+    assert set(ch.unexplained) == {"fig05.mems.accel", "fig09.fog.scale",
+                                   "fig11.mems.total.m50", "fig17.mems.accel.a50"}
+    loo4 = cmp.leave_one_out(cmp.evaluate_hypothesis(H4))
+    kept = [i for i in loo4.ids if i not in ch.unexplained]
+    assert_allclose(ch.explained_loo_error[H4.name],
+                    np.sqrt(np.mean([loo4.log_error[i] ** 2 for i in kept])), rtol=1e-12)
+    gap = abs(ch.explained_loo_error[H3.name] - ch.explained_loo_error[H4.name])
+    assert gap <= max(ch.explained_loo_error.values()) / np.sqrt(2 * len(kept))
     assert e.criterion == cmp.CHOICE_CRITERION
     ev = cmp.evaluate_hypothesis(e.hypothesis)
     assert e.time_scale == ev.time_scale

@@ -191,7 +191,9 @@ def test_summary_line_counts_independent_predictions(paper_study):
 def test_notes_say_what_each_row_is(paper_study):
     notes = rc.notes_of(paper_study)
     assert notes["fig12.fog.total.m50"].count("noise-dominated") == 1
-    assert "not counted as a prediction" in notes["fig12.fog.total.p50"]
+    # noise-dominated at N sqrt(t), but the FOG pair shows far less noise: a test after all
+    assert "so it counts as a test" in notes["fig12.fog.total.p50"]
+    assert "test: hit (FOG scale factor" in notes["fig12.fog.total.p50"]
     assert "duplicate of fig16.laser.scale.p50 (within noise)" in notes["fig13.laser.total.p50"]
     assert "duplicate of fig14.mems.scale.p50 (mirror)" in notes["fig14.mems.scale.m50"]
     assert notes["fig05.mems.bias"].startswith("face value is")
@@ -243,7 +245,8 @@ def test_conclusion_is_computed_from_the_face_value_column(paper_study):
     fits, loo = paper_study.cross_validation[e.hypothesis.name]
     assert f"c = {fits[1].fit.time_scale:.4f}" in text
     assert "left out as contradicting them" in text
-    assert "leave-one-out RMS log error decides" in text
+    assert "the hypotheses are indistinguishable" in text
+    assert "strongest evidence" not in text and "pinned" not in text
     assert "`fig11.mems.total.m50`" in text and "`fig08.mems.scale`" not in text
 
 

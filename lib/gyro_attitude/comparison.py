@@ -60,7 +60,7 @@ status_of, ClaimVerdict, claim_verdicts, CLAIM_STATUSES, TableRow, build_table
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from functools import lru_cache
 from typing import Callable, Mapping, Sequence
 
@@ -824,6 +824,17 @@ class Choice:
     hits, free_factors : dict name -> int
     loo_error : dict name -> float
         Leave-one-out RMS log error, for the tied hypotheses only.
+    unexplained : tuple of str
+        When the leave-one-out error decided: the left-out numbers that none of the tied
+        hypotheses predicts within REL_TOL.
+    explained_loo_error : dict name -> float
+        The leave-one-out RMS log error over the other left-out numbers only.
+    distinguished : bool
+        False when the choice rests on the unexplained numbers: without them the winner
+        changes, or the errors differ by no more than an RMS's own standard error,
+        max / sqrt(2 n) over the n numbers kept (decided_by is then "indistinguishable";
+        the winner is kept for the curves, and the prose names only what the tied
+        hypotheses share).
     """
 
     winner: str
@@ -833,6 +844,9 @@ class Choice:
     hits: dict
     free_factors: dict
     loo_error: dict
+    unexplained: tuple = ()
+    explained_loo_error: dict = field(default_factory=dict)
+    distinguished: bool = True
 
 
 def choose_hypothesis(hits: Mapping[str, int], free_factors: Mapping[str, int],
@@ -957,9 +971,40 @@ class Explanation:
 
 def _choice_from(evs: Sequence[Evaluation]) -> Choice:
     by = {e.hypothesis.name: e for e in evs}
-    return choose_hypothesis({n: e.hits for n, e in by.items()},
-                             {n: e.hypothesis.free_factors for n, e in by.items()},
-                             lambda n: leave_one_out(by[n]).rms_log_error)
+    choice = choose_hypothesis({n: e.hits for n, e in by.items()},
+                               {n: e.hypothesis.free_factors for n, e in by.items()},
+                               lambda n: leave_one_out(by[n]).rms_log_error)
+    if choice.decided_by != "leave-one-out error":
+        return choice
+    return distinguish(choice, {n: leave_one_out(by[n]) for n in choice.loo_error})
+
+
+def distinguish(choice: Choice, loo: Mapping[str, "LeaveOneOut"]) -> Choice:
+    """The choice checked against the numbers no tied hypothesis explains (Choice.distinguished).
+
+    Parameters
+    ----------
+    choice : Choice
+        Decided by the leave-one-out error.
+    loo : mapping name -> LeaveOneOut
+        Of the hypotheses compared on it (choice.loo_error's keys).
+    """
+    names = list(loo)
+    ids = loo[names[0]].ids
+    unexplained = tuple(i for i in ids if not any(loo[n].within.get(i, False) for n in names))
+    kept = [i for i in ids if i not in unexplained]
+    if not kept:
+        return replace(choice, unexplained=unexplained, distinguished=False,
+                       decided_by="indistinguishable")
+    err = {n: float(np.sqrt(np.mean([loo[n].log_error[i] ** 2 for i in kept]))) for n in names}
+    best = min(err, key=err.get)
+    worst = max(err.values())
+    sorted_err = sorted(err.values())
+    gap = sorted_err[1] - sorted_err[0] if len(sorted_err) > 1 else math.inf
+    distinct = best == choice.winner and gap > worst / math.sqrt(2 * len(kept))
+    return replace(choice, unexplained=unexplained, explained_loo_error=err,
+                   distinguished=bool(distinct),
+                   decided_by=choice.decided_by if distinct else "indistinguishable")
 
 
 @lru_cache(maxsize=1)

@@ -29,14 +29,14 @@ Study, study
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, replace
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Mapping
 
 import numpy as np
 
 from . import comparison as cmp
-from . import paper
+from . import evidence, paper
 from .results_contract import (PAPER_CONDITIONS, Reproduced, claim_inputs, paper_values,
                                read_results)
 from .sensors import NOISE_CONVENTIONS, get_gyro, span_dps
@@ -354,6 +354,13 @@ class Study:
     noise : list of NoiseDeviation
     noise_summary : NoiseSummary or None
     face : FaceRatios
+    tests : evidence.Tests
+        The numbers as tests of the explanation, grouped by the term they test.
+    own_c : list of evidence.OwnC
+        Each number's own c with the interval its digits allow.
+    claims_by_setup : dict set-up -> dict id -> comparison.ClaimVerdict
+        The claims judged at face value, under the explanation and on the paper's own
+        numbers (evidence.CLAIM_SETUPS).
     """
 
     explanation: cmp.Explanation
@@ -368,6 +375,9 @@ class Study:
     noise: list
     noise_summary: NoiseSummary | None
     face: FaceRatios
+    tests: object = None
+    own_c: list = field(default_factory=list)
+    claims_by_setup: dict = field(default_factory=dict)
 
     @property
     def evaluation(self) -> cmp.Evaluation:
@@ -390,6 +400,11 @@ def study(results_dir: "str | Path") -> Study:
     conditions = {i: rep[i].conditions for i in ids if i in rep}
     rows = cmp.build_table(paper_values(rep), expl)
     noise = noise_deviations(expl)
-    return Study(expl, evs, cv, rep, conditions, rows, cmp.claim_verdicts(claim_inputs(rep)),
+    ev = next(e for e in evs if e.hypothesis.name == expl.hypothesis.name)
+    tests = evidence.tests(ev)
+    inputs = claim_inputs(rep)
+    by_setup = {k: cmp.claim_verdicts(v)
+                for k, v in evidence.claim_values(inputs, ev, tests).items()}
+    return Study(expl, evs, cv, rep, conditions, rows, by_setup[evidence.CLAIM_SETUPS[0]],
                  implied_parameters(expl), fig11_analysis(expl), noise, noise_summary(noise),
-                 face_ratios())
+                 face_ratios(), tests, evidence.own_c_table(ev), by_setup)

@@ -49,9 +49,11 @@ judge, NumberTest, group_verdict, Group, term_of
     The rules.
 Tests, tests
     Every number as a test, the groups, the counts of the headline.
-OwnC, own_c_table
+OwnC, own_c_table, c_agreement
     Each number's own c with the interval its digits allow, and the mirror pairs' half
     differences; whether the precise ones agree.
+CLAIM_SETUPS, claim_values
+    The claims' inputs at face value, under the explanation and on the paper's own numbers.
 """
 
 from __future__ import annotations
@@ -64,11 +66,13 @@ import numpy as np
 from scipy.stats import chi2
 
 from . import comparison as cmp
+from . import paper
+from . import results_contract as contract
 
 __all__ = ["RULE_RTOL", "TIE_RTOL", "NOISE_SHOWN_CONFIDENCE", "VERDICTS", "GROUP_VERDICTS",
            "TERMS", "TERM_LABELS", "exceeds", "NoiseLevel", "noise_levels", "judge",
            "NumberTest", "group_verdict", "Group", "term_of", "Tests", "tests", "OwnC",
-           "own_c_table"]
+           "own_c_table", "c_agreement", "CLAIM_SETUPS", "claim_values"]
 
 RULE_RTOL = 1e-9          # a comparison that differs by less than this (relative) is a tie
 TIE_RTOL = 1e-6           # a tie factor unchanged within this when c doubles is structural
@@ -475,3 +479,78 @@ def own_c_table(ev: "cmp.Evaluation") -> list[OwnC]:
             cs = [v / hd_model for v in (hd - half, hd + half)]
             out.append(_own(f"{m.id} / {p.id}", hd / hd_model, cs))
     return out
+
+
+def c_agreement(rows: Sequence[OwnC], ids: Sequence[str] | None = None) -> dict:
+    """Whether the precise own-c intervals share a value.
+
+    Parameters
+    ----------
+    rows : sequence of OwnC
+    ids : sequence of str, optional
+        The rows to compare (default: every precise row).
+
+    Returns
+    -------
+    dict with "ids" (the precise rows compared), "low"/"high" (the common interval, NaN when
+    empty), "overlap" (bool), "c_min"/"c_max" (the range of their own c) and "spread"
+    (c_max / c_min - 1).
+    """
+    use = [r for r in rows if r.precise and (ids is None or r.id in ids)]
+    if not use:
+        return dict(ids=(), low=math.nan, high=math.nan, overlap=False, c_min=math.nan,
+                    c_max=math.nan, spread=math.nan)
+    lo, hi = max(r.low for r in use), min(r.high for r in use)
+    cs = [r.c for r in use]
+    overlap = not exceeds(lo, hi)
+    return dict(ids=tuple(r.id for r in use), low=lo if overlap else math.nan,
+                high=hi if overlap else math.nan, overlap=overlap, c_min=min(cs),
+                c_max=max(cs), spread=max(cs) / min(cs) - 1)
+
+
+# --------------------------------------------------------------------------- claims
+
+CLAIM_SETUPS = ("face value", "explanation", "paper's numbers")
+
+
+def claim_values(face: Mapping[str, float], ev: "cmp.Evaluation", tests_: Tests
+                 ) -> dict[str, dict[str, float]]:
+    """The claims' inputs in each of CLAIM_SETUPS.
+
+    "face value" is the results rows as given. "explanation" replaces every published number
+    by its noise-free value under the explanation and every breakdown noise sigma
+    (results_contract.sigma_name) by the explanation's closed-form sigma at c x t.
+    "paper's numbers" replaces every published number by the paper's value and every noise
+    sigma by the level the paper's numbers show (Tests.noise: the closed-form sigma at c x t
+    times min(1, shown factor)); the paper prints no noise number of its own. Quantities
+    that neither set-up changes (Fig. 3's output noise, the three-axes study) are kept.
+
+    Parameters
+    ----------
+    face : mapping quantity -> float
+        As results_contract.claim_inputs.
+    ev : comparison.Evaluation
+        The explanation's.
+    tests_ : Tests
+        Of the same evaluation (its noise levels).
+    """
+    conv, c = ev.hypothesis.conventions, ev.time_scale
+    expl, pap = dict(face), dict(face)
+    for i, n in ev.numbers.items():
+        if i in face:
+            expl[i] = ev.explained[i]
+            pap[i] = n.value
+    for f in paper.figures().values():
+        if f.kind != "breakdown" or "noise" not in f.panels:
+            continue
+        for g in f.gyros:
+            name = contract.sigma_name(paper.result_id(f.figure, g, "noise"))
+            if name not in face:
+                continue
+            num = cmp.Number(name, g, "noise", f.rate_dps, f.accel_ms2, f.duration_s,
+                             math.nan, math.nan, math.nan)
+            sig = cmp.model_noise_sigma_deg(num, conv, c)
+            lev = tests_.noise.get(g)
+            expl[name] = sig
+            pap[name] = sig * (lev.applied_factor if lev else 1.0)
+    return dict(zip(CLAIM_SETUPS, (dict(face), expl, pap)))

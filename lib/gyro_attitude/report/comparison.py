@@ -43,8 +43,8 @@ import pandas as pd
 
 from .. import comparison as cmp
 from .. import discrepancies as dis
-from .. import paper
-from .results import atomic_write_text, write_table
+from .. import evidence, paper
+from ..results_contract import atomic_write_text, update_marked_block, write_table
 from .style import OKABE_ITO
 
 __all__ = ["TABLE_COLUMNS", "MD_COLUMNS", "short_name", "conventions_text", "row_notes",
@@ -58,9 +58,12 @@ TABLE_COLUMNS = ("id", "figure", "gyro", "source", "rate_dps", "accel_ms2", "t_s
                  "printed", "published", "published_low", "published_high", "reproduced",
                  "conditions", "ratio", "explained", "explained_ratio", "explained_sigma",
                  "explained_in_digits", "explained_within_5pct", "role", "evidence",
-                 "duplicate_of", "status", "note")
+                 "duplicate_of", "status", "group", "tie", "noise_level", "applied_sigma", "z",
+                 "resolution", "test", "group_verdict", "status_explanation", "status_paper",
+                 "note")
 MD_COLUMNS = ("id", "printed", "digits", "reproduced", "explained", "explained_in_digits",
-              "explained_within_5pct", "role", "evidence", "status", "note")
+              "explained_within_5pct", "role", "group", "tie", "resolution", "z", "test",
+              "group_verdict", "status", "note")
 
 
 def short_name(h: cmp.Hypothesis) -> str:
@@ -96,8 +99,11 @@ def _g(v: float, digits: int = 4) -> str:
 
 def _implied_note(i: str, implied: Mapping[str, dis.ImpliedParameter], h: str) -> str:
     d = implied[i]
-    others = [e for j, e in implied.items()
-              if j != i and e.gyro == d.gyro and e.parameter == d.parameter]
+    pub = paper.published()
+    # a mirror (negative rate) is only cited when its original is not in the table
+    others = sorted((e for j, e in implied.items()
+                     if j != i and e.gyro == d.gyro and e.parameter == d.parameter),
+                    key=lambda e: pub[e.id].rate_dps is not None and pub[e.id].rate_dps < 0)
     disagree = [e for e in others if abs(e.implied / d.implied - 1) > cmp.REL_TOL]
     head = (f"implies {d.parameter.replace('_', ' ')} {_g(d.implied, 3)} {d.unit} under {h}, "
             f"{_g(d.ratio, 3)}x Table 1's {d.table:g}")
@@ -112,7 +118,7 @@ def _implied_note(i: str, implied: Mapping[str, dis.ImpliedParameter], h: str) -
     return f"{head}; no stated unit or convention gives that factor (unexplained)"
 
 
-def _fig11_note(a: dis.Fig11Analysis, h: str) -> str:
+def _fig11_note(a: dis.Fig11Analysis, h: str, c: float) -> str:
     pub = paper.published()
     shown = [i for i in a.scale_ids if pub[i].rate_dps > 0 or pub[i].rate_dps < 0 and
              not any(pub[j].figure == pub[i].figure and pub[j].rate_dps == -pub[i].rate_dps
@@ -137,12 +143,16 @@ def _fig11_note(a: dis.Fig11Analysis, h: str) -> str:
             f"{h}) leaves it {m_ratio - 1:+.1%} off. The laser scale value {a.laser_id} "
             f"alone gives "
             f"c = {a.laser_c:.4f} (its digits allow {a.laser_c_interval[0]:.4f} to "
-            f"{a.laser_c_interval[1]:.4f}): c is pinned, the MEMS scale-factor term is not")
+            f"{a.laser_c_interval[1]:.4f}), "
+            + ("which includes" if a.laser_c_interval[0] <= c <= a.laser_c_interval[1]
+               else "which excludes")
+            + f" the explanation's c = {c:.4f}")
 
 
 def row_notes(rows: Sequence[cmp.TableRow], expl: cmp.Explanation,
               implied: Mapping[str, dis.ImpliedParameter], fig11: dis.Fig11Analysis,
-              conditions: Mapping[str, str | None] | None = None) -> dict[str, str]:
+              conditions: Mapping[str, str | None] | None = None,
+              tests: "evidence.Tests | None" = None) -> dict[str, str]:
     """One sentence per numeric row, from the row's fields and the diagnostics.
 
     Parameters
@@ -154,6 +164,9 @@ def row_notes(rows: Sequence[cmp.TableRow], expl: cmp.Explanation,
     conditions : mapping id -> str or None, optional
         The conditions of each id's results row (None: the row states none); an id without
         a row is absent.
+    tests : evidence.Tests, optional
+        With it, each note ends with the number's test: its group, resolution and verdict,
+        and the size of a miss.
     """
     conditions = conditions or {}
     h = short_name(expl.hypothesis)
@@ -178,10 +191,16 @@ def row_notes(rows: Sequence[cmp.TableRow], expl: cmp.Explanation,
         digits = (f"{'inside' if r.in_digits else 'outside'} the printed digits "
                   f"[{r.number.low:g}, {r.number.high:g}]")
         if r.evidence == "noise-dominated":
-            parts.append(f"noise-dominated under {h}: noise-free {_g(r.explained, 3)} deg, noise "
-                         f"sigma {_g(r.explained_sigma, 3)} deg "
+            shown = (tests is not None and i in tests.numbers
+                     and tests.numbers[i].noise_source == "shown")
+            parts.append(f"noise-dominated at N sqrt(t) under {h}: noise-free "
+                         f"{_g(r.explained, 3)} deg, noise sigma {_g(r.explained_sigma, 3)} deg "
                          f"({r.explained_sigma / abs(r.explained):.0%} of it) at "
-                         f"{c * r.number.t_s:.3g} s; not counted as a prediction")
+                         f"{c * r.number.t_s:.3g} s"
+                         + (f"; but the paper's noisy {r.number.gyro} numbers show noise at most "
+                            f"{tests.noise[r.number.gyro].shown_factor:.2g} of that "
+                            f"({evidence.NOISE_SHOWN_CONFIDENCE:.0%} bound), so it counts as a "
+                            "test" if shown else "; not counted as a prediction"))
         elif r.role == "fitted":
             parts.append(f"fitted under {h} (c = {c:.4f}): paper/explained = {ratio:.3f}, "
                          f"{digits}")
@@ -193,11 +212,165 @@ def row_notes(rows: Sequence[cmp.TableRow], expl: cmp.Explanation,
         elif i in implied:
             parts.append(_implied_note(i, implied, h))
         elif i == fig11.m50_id:
-            parts.append(f"paper/explained = {_g(ratio, 3)}; " + _fig11_note(fig11, h))
+            parts.append(f"paper/explained = {_g(ratio, 3)}; " + _fig11_note(fig11, h, c))
         else:
             parts.append(f"paper/explained = {_g(ratio, 3)} under {h} (unexplained)")
+        if tests is not None and i in tests.numbers:
+            parts.append(test_text(tests.numbers[i], tests.group_of(i)))
         notes[i] = "; ".join(parts)
     return notes
+
+
+# --------------------------------------------------------------------------- tests
+
+def miss_size(m: "evidence.NumberTest") -> str:
+    """How far off a number is: "x0.206 (4.9-fold)" or "2.1 % off", and "12 sigma" if noisy."""
+    if not np.isfinite(m.factor):
+        size = f"of the opposite sign (paper/explained = {m.ratio:.3g})"
+    elif m.factor >= 1.5:
+        size = f"paper/explained = {m.ratio:.3g} ({m.factor:.2g}-fold)"
+    else:
+        size = f"{m.deviation:.2%} off"
+    if m.sigma > 0:
+        size += f", {abs(m.z):.2g} sigma"
+    return size
+
+
+def test_text(m: "evidence.NumberTest", g: "evidence.Group") -> str:
+    """One number's test in words (the end of its note)."""
+    if m.role == "fitted":
+        return f"test: none (fitted; {g.label})"
+    noise = {"none": "", "shown": ", noise at the level the paper's numbers show",
+             "N sqrt(t)": ", noise N sqrt(t)"}[m.noise_source]
+    tie = "" if m.tie == "reference" else f", tied to {g.tie_reference} ({m.tie})"
+    return (f"test: {m.verdict} ({g.label}{tie}; resolution {m.resolution:.2%}{noise}; "
+            f"{miss_size(m)}); group: {g.verdict}")
+
+
+def group_phrase(g: "evidence.Group") -> str:
+    """The group's verdict with its evidence, for the headline."""
+    def key(m):
+        return (m.resolution, m.id != g.reference)
+    hits = sorted(g.by_verdict("hit"), key=key)
+    misses = sorted(g.by_verdict("miss"), key=key)
+    weak = g.by_verdict("consistent (weak)")
+
+    def hit_text(m):
+        return (f"{m.id} {m.deviation:.2%} off at resolution {m.resolution:.2%}")
+
+    def miss_text(m):
+        return f"{m.id} {miss_size(m)}"
+    if g.verdict == "hit":
+        return f"the {g.label} hits ({hit_text(hits[0])}; {len(hits)} numbers hit)"
+    if g.verdict == "contradictory":
+        return (f"the {g.label} is contradictory: " + ", ".join(hit_text(m) for m in hits[:1])
+                + " hits, while " + ", ".join(miss_text(m) for m in misses) + " misses")
+    if g.verdict == "consistent (weak)":
+        res = [m.resolution for m in weak]
+        return (f"the {g.label} is consistent only within one-digit intervals "
+                f"(+-{min(res):.1%} to +-{max(res):.1%})")
+    text = f"the {g.label} misses (" + "; ".join(miss_text(m) for m in misses)
+    if weak:
+        res = [m.resolution for m in weak]
+        text += (f"; its {len(weak)} one-digit numbers are consistent within +-{min(res):.1%} "
+                 f"to +-{max(res):.1%}")
+    return text + ")"
+
+
+def hypotheses_text(expl: cmp.Explanation) -> str:
+    """What the choice establishes: the winner, or what the indistinguishable ones share."""
+    ch = expl.choice
+    if ch.distinguished:
+        return f"{expl.hypothesis.name} ({conventions_text(expl.hypothesis)})"
+    tied = [cmp.hypothesis(n) for n in ch.tied]
+    shared = set.intersection(*(set(conventions_text(h).split(", ")) for h in tied))
+    words = ", ".join(x for x in conventions_text(expl.hypothesis).split(", ") if x in shared)
+    return (f"{words or 'the default conventions'} and one time factor c "
+            f"({' or '.join(short_name(h) for h in tied)}: indistinguishable, the curves use "
+            f"{short_name(expl.hypothesis)})")
+
+
+def headline(st: "dis.Study") -> str:
+    """The comparison's headline: independent tests, which hit and to what precision, which are
+    weak, which miss and by what factor; the claims in the three set-ups."""
+    t, expl, ev = st.tests, st.explanation, st.evaluation
+    fitted = [g for g in t.groups if g.verdict == "fitted"]
+    n_pred = sum(len(g.members) for g in t.tests)
+    order = ("hit", "contradictory", "consistent (weak)", "miss")
+    phrases = [group_phrase(g) for v in order for g in t.tests if g.verdict == v]
+    text = (f"Of the paper's {len(ev.numbers)} numbers, {len(ev.fitted)} "
+            f"({', '.join(g.label for g in fitted)}) fit the one free factor "
+            f"c = {expl.time_scale:.4f}, and the other {n_pred} test "
+            f"{len(t.tests)} independent quantities under {hypotheses_text(expl)}: "
+            + "; ".join(phrases) + ".")
+    face = st.claims_by_setup.get(evidence.CLAIM_SETUPS[0], st.claims)
+    counts = {s: sum(v.status == s for v in face.values()) for s in cmp.CLAIM_STATUSES}
+    depends = [c for c in face if len({st.claims_by_setup[k][c].status
+                                       for k in st.claims_by_setup}) > 1]
+    text += (f" Of the {len(face)} qualitative claims, at face value {counts['holds']} hold, "
+             f"{counts['partly']} hold partly and {counts['does not hold']} do not hold"
+             + (f" ({counts['not evaluated']} not evaluated)" if counts["not evaluated"] else "")
+             + (f"; {len(depends)} change verdict under the explanation or on the paper's own "
+                f"numbers ({', '.join(depends)})" if depends else "") + ".")
+    return text
+
+
+def tests_frame(st: "dis.Study") -> pd.DataFrame:
+    """One row per number as a test: group, tie, noise level, resolution, z, verdict."""
+    rows = []
+    for g in st.tests.groups:
+        for m in g.members:
+            rows.append(dict(id=m.id, group=g.label, tie=m.tie, role=m.role,
+                             published=m.published, explained=m.explained, ratio=m.ratio,
+                             noise_level=m.noise_source, applied_sigma=m.sigma,
+                             z=m.z, z_closed_form=m.z_closed_form, resolution=m.resolution,
+                             in_digits=m.in_digits, test=m.verdict, group_verdict=g.verdict))
+    return pd.DataFrame(rows)
+
+
+def own_c_frame(st: "dis.Study") -> pd.DataFrame:
+    """Each number's own c and the interval its digits allow (results/own_c.csv)."""
+    return pd.DataFrame([dict(id=o.id, own_c=o.c, c_low=o.low, c_high=o.high,
+                              precise=o.precise) for o in st.own_c])
+
+
+def claims_frame(st: "dis.Study") -> pd.DataFrame:
+    """Each claim's verdict in each set-up, with the numbers it rests on."""
+    rows = []
+    for setup, verdicts in st.claims_by_setup.items():
+        for cid, v in verdicts.items():
+            rows.append(dict(id=cid, setup=setup, status=v.status, note=claim_note(v)))
+    return pd.DataFrame(rows)
+
+
+def _c_agreement_text(st: "dis.Study") -> str:
+    """How far the precise own c agree, computed (the words "agree" only where they overlap)."""
+    keep = [o.id for o in st.own_c
+            if all(st.tests.numbers[i].verdict in ("hit", "fitted", "consistent (weak)")
+                   for i in o.id.split(" / "))]
+    agg = evidence.c_agreement(st.own_c, keep)
+    if not agg["ids"]:
+        return "no number gives c to better than its digits allow"
+    parts = [f"the precise own c of the numbers the explanation does not miss "
+             f"({', '.join(agg['ids'])}) run from {agg['c_min']:.4f} to {agg['c_max']:.4f} "
+             f"(a {agg['spread']:.1%} spread)"]
+    if agg["overlap"]:
+        parts.append(f"their digit intervals share {agg['low']:.4f} to {agg['high']:.4f}")
+    else:
+        parts.append("their digit intervals do not share a value, so c is not fixed to the "
+                     "precision of the printed digits")
+    by_term = {}
+    for o in st.own_c:
+        if o.id in agg["ids"]:
+            first = o.id.split(" / ")[0]
+            by_term.setdefault(st.tests.numbers[first].group[1], []).append(o.id)
+    for term, ids in by_term.items():
+        a = evidence.c_agreement(st.own_c, ids)
+        if len(ids) > 1:
+            parts.append(f"the {evidence.TERM_LABELS[term]} numbers alone "
+                         + (f"share {a['low']:.4f} to {a['high']:.4f}" if a["overlap"]
+                            else f"do not overlap ({a['c_min']:.4f} to {a['c_max']:.4f})"))
+    return "; ".join(parts)
 
 
 def claim_note(v: cmp.ClaimVerdict) -> str:
@@ -242,9 +415,18 @@ def claim_note(v: cmp.ClaimVerdict) -> str:
 
 def table_frame(rows: Sequence[cmp.TableRow], notes: Mapping[str, str],
                 claims: Mapping[str, cmp.ClaimVerdict],
-                conditions: Mapping[str, str | None] | None = None) -> pd.DataFrame:
-    """The comparison table: numeric rows (published.csv order), then the claims."""
+                conditions: Mapping[str, str | None] | None = None,
+                tests: "evidence.Tests | None" = None,
+                claims_by_setup: Mapping[str, Mapping[str, cmp.ClaimVerdict]] | None = None
+                ) -> pd.DataFrame:
+    """The comparison table: numeric rows (published.csv order), then the claims.
+
+    With tests, each numeric row names its group and carries its test (evidence.Tests); with
+    claims_by_setup, each claim row its verdict under the explanation and on the paper's
+    numbers (status is the face-value verdict).
+    """
     conditions = conditions or {}
+    by_setup = claims_by_setup or {}
     pub = paper.published()
     out = []
     for r in rows:
@@ -259,12 +441,26 @@ def table_frame(rows: Sequence[cmp.TableRow], notes: Mapping[str, str],
             explained_sigma=r.explained_sigma, explained_in_digits=r.in_digits,
             explained_within_5pct=r.within, role=r.role, evidence=r.evidence,
             duplicate_of=r.duplicate_of, status=r.status, note=notes.get(r.id, "")))
+        if tests is not None and r.id in tests.numbers:
+            m, g = tests.numbers[r.id], tests.group_of(r.id)
+            out[-1].update(group=g.label, tie=m.tie, noise_level=m.noise_source,
+                           applied_sigma=m.sigma, z=m.z, resolution=m.resolution,
+                           test=m.verdict, group_verdict=g.verdict)
+    setups = list(by_setup)
     for cid, c in paper.claims().items():
         if cid not in claims:
             continue
+        note = claim_note(claims[cid])
+        extra = {}
+        if len(setups) == 3:
+            e, p = by_setup[setups[1]][cid], by_setup[setups[2]][cid]
+            extra = dict(status_explanation=e.status, status_paper=p.status)
+            note += (f". Under the explanation: {e.status} ({claim_note(e)}). On the paper's "
+                     f"own numbers: {p.status} ({claim_note(p)})")
+            if len({claims[cid].status, e.status, p.status}) > 1:
+                note += ". The verdict depends on the set-up"
         out.append(dict(id=cid, figure=c.figure, gyro=c.gyro, source=c.claim, unit=c.unit,
-                        published=c.value, status=claims[cid].status,
-                        note=claim_note(claims[cid])))
+                        published=c.value, status=claims[cid].status, note=note, **extra))
     frame = pd.DataFrame(out)
     for col in TABLE_COLUMNS:
         if col not in frame.columns:
@@ -327,6 +523,14 @@ def _choice_text(choice: cmp.Choice) -> str:
     if choice.decided_by == "free factors":
         return f"{head}; {w} has the fewest free factors ({choice.free_factors[w]})"
     loo = ", ".join(f"{n} {choice.loo_error[n]:.4f}" for n in choice.loo_error)
+    if choice.decided_by == "indistinguishable":
+        kept = ", ".join(f"{short_name(cmp.hypothesis(n))} {e:.4f}"
+                         for n, e in choice.explained_loo_error.items())
+        return (f"{head} with {choice.free_factors[w]} free factor(s) each; their leave-one-out "
+                f"RMS log errors ({loo}) differ through {', '.join(choice.unexplained)}, which "
+                f"none of them predicts within {_RULE}; over the other numbers they are "
+                f"{kept}, no further apart than an RMS's own standard error: the hypotheses "
+                f"are indistinguishable ({w} is kept for the curves)")
     if choice.decided_by == "tie":
         return (f"{head}, on free factors and on the leave-one-out RMS log error ({loo}): a "
                 f"complete tie, {w} is kept as the first listed")
@@ -404,12 +608,13 @@ def write_comparison(frame: pd.DataFrame, csv_path: "str | Path", md_path: "str 
 
 def notes_of(st: dis.Study) -> dict[str, str]:
     """row_notes for a Study."""
-    return row_notes(st.rows, st.explanation, st.implied, st.fig11, st.conditions)
+    return row_notes(st.rows, st.explanation, st.implied, st.fig11, st.conditions, st.tests)
 
 
 def frame_of(st: dis.Study) -> pd.DataFrame:
     """table_frame for a Study."""
-    return table_frame(st.rows, notes_of(st), st.claims, st.conditions)
+    return table_frame(st.rows, notes_of(st), st.claims, st.conditions, st.tests,
+                       st.claims_by_setup)
 
 
 def write_results(st: dis.Study, results_path: "str | Path",
@@ -420,15 +625,16 @@ def write_results(st: dis.Study, results_path: "str | Path",
     cross_validation.csv are written beside it. With readme_path, the README's
     comparison-summary block is set to the summary line.
     """
-    from .results import update_marked_block
-
     out = Path(results_path)
-    summary = summary_line(st.rows, st.claims, st.explanation)
+    summary = headline(st) if st.tests is not None else summary_line(st.rows, st.claims,
+                                                                      st.explanation)
     write_comparison(frame_of(st), out, out.with_suffix(".md"), summary, st.explanation)
     write_table(out.with_name("hypotheses.csv"),
                 hypotheses_frame(st.evaluations, st.cross_validation, st.explanation.choice))
     write_table(out.with_name("cross_validation.csv"),
                 cross_validation_frame(st.cross_validation))
+    if st.own_c:
+        write_table(out.with_name("own_c.csv"), own_c_frame(st))
     if readme_path:
         update_marked_block(readme_path, "comparison-summary", summary)
     return summary
@@ -591,7 +797,7 @@ def conclusion_markdown(st: dis.Study) -> str:
     s_out = [i for i in s_in if i not in s_hit]
     lowest = min(face.ratios["bias"], key=face.ratios["bias"].get)
     a_lo, a_hi = face.range("accel")
-    lines = [
+    lines = ([f"**{headline(st)}**", ""] if st.tests is not None else []) + [
         f"- **At face value** (Table 1, span = 2 x range, read at the paper's times) "
         f"{n['face']} of the {n['run']} numbers run under the paper's conditions reproduce "
         f"within {_RULE}. published / face value is {b_lo:.3g} to {b_hi:.3g} for the "
@@ -632,9 +838,18 @@ def conclusion_markdown(st: dis.Study) -> str:
                      + f". Leaving each of the {len(loo.ids)} independent numbers out in turn, c "
                      f"stays between {lo:.4f} and {hi:.4f}, and {loo.hits} of the "
                      f"{len(loo.ids)} left-out numbers are predicted within "
-                     f"{_RULE} (RMS log error {loo.rms_log_error:.3f}). Two "
-                     "independent groups of the paper's numbers agree on one factor: that is "
-                     "the strongest evidence for the explanation.")
+                     f"{_RULE} (RMS log error {loo.rms_log_error:.3f}).")
+    if st.tests is not None:
+        lines.append(f"- **c number by number** (results/own_c.csv, right of the figure): "
+                     + _c_agreement_text(st) + ".")
+        t = st.tests
+        lines.append(f"- **The numbers as tests**: grouped by the error term each tests "
+                     f"(mirrors, fixed multiples in the swept variable, totals of terms already "
+                     f"in the table), {len(t.tests)} independent quantities remain:")
+        for g in t.tests:
+            ties = ", ".join(f"`{m.id}` {m.tie}" for m in g.members if m.tie != "reference")
+            lines.append(f"  - **{g.verdict}**: {group_phrase(g)}. Tied to `{g.tie_reference}`: "
+                         f"{ties or 'none'}.")
     un = [r for r in rows if r.counted and not r.within]
     lines.append(f"- **Not explained** ({len(un)} independent predictions outside "
                  f"{_RULE}):")
@@ -652,4 +867,23 @@ def conclusion_markdown(st: dis.Study) -> str:
             f"noise-free values as the FOG pair does with probability "
             f"{noise.fog_probability:.1g}: the paper's FOG noise was much smaller than "
             "N sqrt(t), or those values were read from the curves' trend.")
+    if st.tests is not None:
+        lv = st.tests.noise
+        lines.append(
+            "- **Noise level that applies** (the "
+            f"{evidence.NOISE_SHOWN_CONFIDENCE:.0%} upper bound of the scale the paper's noisy "
+            "numbers show, capped at N sqrt(t)): "
+            + "; ".join(f"{g}: " + (f"at most {x.shown_factor:.2g} x N sqrt(t), shown by "
+                                     f"{', '.join(x.ids)}" if x.source == "shown" else
+                                     f"N sqrt(t) (its numbers show {x.shown_factor:.3g} x)")
+                        for g, x in lv.items())
+            + ". Where the shown level applies, the noisy totals are tests, not noise.")
+    if st.claims_by_setup:
+        setups = list(st.claims_by_setup)
+        lines.append("- **Claims, judged three ways** (" + ", ".join(setups) + "):")
+        for cid in st.claims_by_setup[setups[0]]:
+            v = [st.claims_by_setup[k][cid] for k in setups]
+            dep = " -- **depends on the set-up**" if len({x.status for x in v}) > 1 else ""
+            lines.append(f"  - `{cid}`: " + "; ".join(f"{k}: {x.status} ({claim_note(x)})"
+                                                      for k, x in zip(setups, v)) + dep + ".")
     return "\n".join(lines)
