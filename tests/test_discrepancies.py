@@ -247,7 +247,9 @@ def test_conclusion_is_computed_from_the_face_value_column(paper_study):
     assert "left out as contradicting them" in text
     assert "the hypotheses are indistinguishable" in text
     assert "strongest evidence" not in text and "pinned" not in text
-    assert "`fig11.mems.total.m50`" in text and "`fig08.mems.scale`" not in text
+    # the "Not explained" list names the misses, not the numbers the explanation matches
+    unexplained = text.split("**Not explained**")[1].split("- **Noise**")[0]
+    assert "`fig11.mems.total.m50`" in unexplained and "`fig08.mems.scale`" not in unexplained
 
 
 def test_choice_text_for_each_outcome():
