@@ -583,6 +583,24 @@ def comparison_markdown(frame: pd.DataFrame, summary: str, expl: cmp.Explanation
         "- **summary counts** the predictions that are independent (so neither duplicates nor "
         "noise-dominated), and how many of them the explanation hits by each check.",
         f"- **explanation chosen** by: {expl.criterion}. Here: {_choice_text(expl.choice)}.",
+        "- **group** (the tests): under the explanation each number's noise-free value is the "
+        "sum of its single-source terms; a number tests the largest term that was not fitted. "
+        "Numbers testing the same term of the same gyro are one test (`tie`: `x-1 (mirror)`, "
+        "`x5` a fixed multiple in the swept variable, checked unchanged when c doubles, "
+        "`total` a sum whose other terms are in the table).",
+        f"- **noise_level**: `N sqrt(t)`, or `shown` where the paper's own noisy numbers of that "
+        f"gyro show less: the {evidence.NOISE_SHOWN_CONFIDENCE:.0%} upper bound "
+        "sqrt(sum z^2 / chi2(n)) of their scale, in closed-form sigmas; `applied_sigma` is the "
+        "level that applies, `z` = (published - explained) / applied_sigma.",
+        f"- **resolution** = (half the digits + {k} applied sigma) / |published|. **test**: "
+        f"`miss` outside {rel}, or a noisy number more than {k} applied sigma plus half its "
+        f"digits away; else `consistent (weak)` when the resolution is coarser than {rel}; else "
+        "`hit`. **group_verdict**: from the members with resolution within "
+        f"{rel}: all hit `hit`, all miss `miss`, both `contradictory`; without such members "
+        "`consistent (weak)` or `miss`.",
+        "- **claims** are judged at face value (`status`), under the explanation "
+        "(`status_explanation`: the explained values and noise sigmas) and on the paper's own "
+        "numbers (`status_paper`: the published values, noise at the level that applies).",
         "",
         "| " + " | ".join(MD_COLUMNS) + " |", "|" + "---|" * len(MD_COLUMNS)]
 
@@ -682,13 +700,15 @@ def cross_validation_frame(cv: Mapping[str, tuple]) -> pd.DataFrame:
             lo, hi = f.fit.spread
             rows.append(dict(hypothesis=name, fitted_on=f.fitted_on, n_fitted=len(f.fit.used),
                              time_scale=f.fit.time_scale, c_min=lo, c_max=hi,
+                             c_range_of="own c of the numbers fitted",
                              excluded=" ".join(f.fit.excluded), predicts=f.predicts,
                              n_predicted=len(f.predicted_ids), hits=f.hits,
                              hits_in_digits=f.hits_in_digits, rms_log_error=None))
         lo, hi = loo.spread
         gm = float(np.exp(np.mean(np.log(list(loo.time_scale.values())))))
         rows.append(dict(hypothesis=name, fitted_on="leave-one-out", n_fitted=len(loo.ids) - 1,
-                         time_scale=gm, c_min=lo, c_max=hi, excluded="",
+                         time_scale=gm, c_min=lo, c_max=hi,
+                         c_range_of="c refitted without each number in turn", excluded="",
                          predicts="the one left out", n_predicted=len(loo.ids), hits=loo.hits,
                          hits_in_digits=loo.hits_in_digits, rms_log_error=loo.rms_log_error))
     return pd.DataFrame(rows)
@@ -716,9 +736,11 @@ _COLOURS = [OKABE_ITO[k] for k in ("black", "vermillion", "blue", "green", "purp
 
 def plot_comparison(st: dis.Study):
     """Left: published / explained per number under each hypothesis (log x, +-5 % band).
+    Middle: each number's own c with the interval its digits allow (evidence.own_c_table),
+    the explanation's c, and the interval the precise scale-factor numbers share.
     Right: the fitted c of the hypotheses tied for the most hits (Choice.tied), on the bias
-    numbers, the scale-factor numbers and leave-one-out, with the spread of the numbers' own c
-    (for leave-one-out: of the refitted c).
+    numbers and on the scale-factor numbers (bars: the range of the numbers' own c), and
+    leaving one number out at a time (bars: the range of the refitted c).
 
     Returns
     -------
@@ -733,8 +755,8 @@ def plot_comparison(st: dis.Study):
         t = tag.get(ev_ex.role[i]) if ev_ex.role[i] == "fitted" else \
             tag.get(ev_ex.evidence[i].kind)
         labels.append(f"{i} ({t})" if t else i)
-    fig, (ax, bx) = plt.subplots(1, 2, figsize=(11, 0.3 * len(ids) + 1.8),
-                                 gridspec_kw=dict(width_ratios=(1.6, 1)))
+    fig, (ax, cx, bx) = plt.subplots(1, 3, figsize=(15, 0.3 * len(ids) + 1.8),
+                                     gridspec_kw=dict(width_ratios=(1.6, 1.2, 1)))
     y = np.arange(len(ids))[::-1]
     ax.axvspan(1 - cmp.REL_TOL, 1 + cmp.REL_TOL, color=OKABE_ITO["sky"], alpha=0.3, lw=0,
                label=f"within {_RULE}")
@@ -755,16 +777,51 @@ def plot_comparison(st: dis.Study):
     ax.set_title("each number under each hypothesis (tags: under the explanation)", loc="left")
     ax.legend(loc="lower left", fontsize=7)
 
+    # own c, number by number, with the interval the digits allow
+    oc = list(st.own_c)
+    yc = np.arange(len(oc))[::-1]
+    lo_x, hi_x = expl.time_scale * (1 - cmp.REL_TOL), expl.time_scale * (1 + cmp.REL_TOL)
+    for o, yy in zip(oc, yc):
+        colour = OKABE_ITO["blue"] if o.precise else "0.6"
+        if np.isfinite(o.low):
+            a, b = max(o.low, lo_x), min(o.high, hi_x)
+            if a < b:
+                cx.errorbar([(a + b) / 2], [yy], xerr=[[(b - a) / 2], [(b - a) / 2]], fmt="none",
+                            ecolor=colour, elinewidth=2.5, capsize=4, capthick=1.5)
+        inside = lo_x <= o.c <= hi_x
+        cx.plot([min(max(o.c, lo_x), hi_x)], [yy], marker="o" if inside else ">" if o.c > hi_x
+                else "<", ms=5, color="black", ls="none")
+        if not inside:
+            cx.annotate(f"{o.c:.3g}", (min(max(o.c, lo_x), hi_x), yy), textcoords="offset points",
+                        xytext=(-22 if o.c > hi_x else 6, 4), fontsize=6.5)
+    cx.axvline(expl.time_scale, color=OKABE_ITO["green"], lw=1, ls="-.",
+               label=f"explanation c = {expl.time_scale:.4f}")
+    scale_ids = [o.id for o in oc if st.tests.numbers[o.id.split(" / ")[0]].group[1]
+                 == "scale_factor" and st.tests.numbers[o.id.split(" / ")[0]].verdict
+                 in ("hit", "consistent (weak)")] if st.tests is not None else []
+    agg = evidence.c_agreement(oc, scale_ids)
+    if agg["overlap"]:
+        cx.axvspan(agg["low"], agg["high"], color=OKABE_ITO["orange"], alpha=0.35, lw=0,
+                   label=f"shared by the precise scale-factor numbers "
+                         f"({agg['low']:.4f} to {agg['high']:.4f})")
+    cx.set_xlim(lo_x, hi_x)
+    cx.set_yticks(yc)
+    cx.set_yticklabels([o.id for o in oc], fontsize=6.5)
+    cx.set_xlabel("own c (bar: the interval the printed digits allow; grey: one digit)")
+    cx.set_title("c number by number", loc="left")
+    cx.legend(loc="lower left", fontsize=6.5)
+
     rows = []
     for name, (fits, loo) in cv.items():
         if not fits or name not in expl.choice.tied:
             continue
         for f in fits:
-            rows.append((f"{name.split(' ')[0]} on {f.fitted_on} ({len(f.fit.used)})",
-                         f.fit.time_scale, f.fit.spread))
+            rows.append((f"{name.split(' ')[0]} on {f.fitted_on} ({len(f.fit.used)}): "
+                         "own c range", f.fit.time_scale, f.fit.spread))
         lo, hi = loo.spread
         gm = float(np.exp(np.mean(np.log(list(loo.time_scale.values())))))
-        rows.append((f"{name.split(' ')[0]} leave-one-out ({len(loo.ids)})", gm, (lo, hi)))
+        rows.append((f"{name.split(' ')[0]} leave-one-out ({len(loo.ids)}): refitted c range",
+                     gm, (lo, hi)))
     yb = np.arange(len(rows))[::-1]
     for (lab, c, (lo, hi)), yy in zip(rows, yb):
         bx.errorbar([c], [yy], xerr=[[c - lo], [hi - c]], fmt="o", ms=5, capsize=3,
@@ -773,8 +830,8 @@ def plot_comparison(st: dis.Study):
                label=f"explanation c = {expl.time_scale:.4f}")
     bx.set_yticks(yb)
     bx.set_yticklabels([r[0] for r in rows], fontsize=7)
-    bx.set_xlabel("fitted c (bars: spread of the own c)")
-    bx.set_title("c of the tied hypotheses, cross-validated", loc="left")
+    bx.set_xlabel("fitted c")
+    bx.set_title("c fitted, cross-validated", loc="left")
     bx.legend(loc="lower right", fontsize=7)
     fig.tight_layout()
     return fig
