@@ -294,10 +294,22 @@ def test_write_results_and_the_readme_block(paper_study, tmp_path):
 
 def test_plot_and_frames(paper_study):
     fig = rc.plot_comparison(paper_study)
-    ax, bx = fig.axes[:2]
+    ax, cx, bx = fig.axes[:3]
     assert len(ax.get_yticklabels()) == 20
     assert any("(dup)" in t.get_text() for t in ax.get_yticklabels())
     assert len(bx.get_yticklabels()) == 3 * len(paper_study.explanation.choice.tied)
+    assert any("refitted c range" in t.get_text() for t in bx.get_yticklabels())
+    assert not any("spread of the own c" in t.get_text() for t in bx.get_yticklabels())
+    # c number by number: one row per own c, the window c (1 +- 5 %)
+    assert [t.get_text() for t in cx.get_yticklabels()] == [o.id for o in paper_study.own_c]
+    c = paper_study.explanation.time_scale
+    assert_allclose(cx.get_xlim(), (0.95 * c, 1.05 * c), rtol=1e-12)
+    # fig05.mems.bias: model -5 deg at c = 1 (linear in c), so its digits [-2.0185, -2.0175]
+    # give c in [0.4035, 0.4037]: the drawn bar's ends
+    segs = [seg for coll in cx.collections for seg in coll.get_segments()]
+    y05 = len(paper_study.own_c) - 1
+    bar = [s for s in segs if np.allclose(s[:, 1], y05) and np.ptp(s[:, 0]) > 0]
+    assert_allclose(sorted(bar[0][:, 0]), [2.0175 / 5, 2.0185 / 5], rtol=1e-9)
     matplotlib.pyplot.close(fig)
     assert len(rc.implied_frame(paper_study)) == 14
     ov = rc.overview_frame(rc.frame_of(paper_study)).set_index("id")
