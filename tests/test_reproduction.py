@@ -49,9 +49,12 @@ class _KnownExplanation:
                                                ROLL_ONLY, scale_factor=sources.scale_factor)
 
 
-@pytest.fixture(autouse=True)
-def known_explanation(monkeypatch):
-    monkeypatch.setattr(comparison, "explanation", lambda: _KnownExplanation())
+KNOWN = _KnownExplanation()
+
+
+def test_run_figure_needs_an_explanation_for_figs_5_to_17():
+    with pytest.raises(ValueError, match="explanation"):
+        reproduction.run_figure(paper.figure_run("fig08", duration_s=0.1))
 
 
 def _rows(result):
@@ -64,7 +67,7 @@ def test_small_fig14_run_rows_are_the_closed_form_at_each_point():
     # scale factor alone, roll gyro only, 1 s: error = -omega dK/K t = -omega x 0.01 x 1 s
     run = paper.figure_run("fig14", SimOptions(conventions=ROLL_ONLY), duration_s=1.0,
                            sweep_values=[-50.0, 0.0, 50.0])
-    res = reproduction.run_figure(run)
+    res = reproduction.run_figure(run, KNOWN)
     rows = _rows(res)
     assert_allclose(rows["fig14.mems.scale.m50"]["value"], 0.5, rtol=1e-9)
     assert_allclose(rows["fig14.mems.scale.p50"]["value"], -0.5, rtol=1e-9)
@@ -88,7 +91,7 @@ def test_small_fig11_run_minus_50_row_is_the_closed_form_at_minus_50():
     # with B = 1 deg/s, S a = 0.02 x 10 / g deg/s, dK/K = 0.01; noise: N sqrt(1 s) (1 + dK/K)
     run = paper.figure_run("fig11", SimOptions(seed=11, conventions=ROLL_ONLY), duration_s=1.0,
                            sweep_values=[-50.0, 50.0])
-    res = reproduction.run_figure(run)
+    res = reproduction.run_figure(run, KNOWN)
     rows = _rows(res)
     m50 = -((-50 + 1 + 0.2 / G) * 1.01 + 50)
     p50 = -((50 + 1 + 0.2 / G) * 1.01 - 50)
@@ -103,7 +106,7 @@ def test_small_fig11_run_minus_50_row_is_the_closed_form_at_minus_50():
 
 def test_surface_rows_skip_published_points_that_were_not_swept():
     run = paper.figure_run("fig17", duration_s=1.0, sweep_values=[0.0, 25.0])
-    rows = _rows(reproduction.run_figure(run))
+    rows = _rows(reproduction.run_figure(run, KNOWN))
     assert "fig17.mems.accel.a50" not in rows and "fig17.mems.max_abs_final" in rows
     assert rows["fig17.mems.argmax_abs_final"]["unit"] == "m/s^2"
 
@@ -112,7 +115,7 @@ def test_surface_rows_skip_published_points_that_were_not_swept():
 
 def test_breakdown_rows_by_hand():
     run = paper.figure_run("fig05", SimOptions(seed=5, conventions=ROLL_ONLY), duration_s=1.0)
-    res = reproduction.run_figure(run)
+    res = reproduction.run_figure(run, KNOWN)
     rows = _rows(res)
     assert list(res.runs) == ["bias", "accel", "noise", "all"]
     assert_allclose(rows["fig05.mems.bias"]["value"], -1.0, rtol=1e-9)           # B t
@@ -131,7 +134,7 @@ def test_breakdown_rows_by_hand():
 
 def test_breakdown_on_paper_rows_use_the_papers_ids_and_conditions():
     run = paper.figure_run("fig08", SimOptions(seed=8))
-    res = reproduction.run_figure(run)
+    res = reproduction.run_figure(run, KNOWN)
     rows = _rows(res)
     assert {r["conditions"] for r in rows.values()} == {show.PAPER_CONDITIONS}
     # fig08 at face value, all three axes disturbed: the scale-factor error alone is
@@ -152,11 +155,11 @@ def _published_marks(fig):
 
 
 def test_published_marks_sit_on_their_panel_and_time_and_only_on_paper():
-    res = reproduction.run_figure(paper.figure_run("fig05", SimOptions(seed=5)))
+    res = reproduction.run_figure(paper.figure_run("fig05", SimOptions(seed=5)), KNOWN)
     marks = _published_marks(show.plot(res))
     assert sorted(marks) == sorted([(show.SOURCE_LABELS["bias"], 10.0, -2.018),
                                     (show.SOURCE_LABELS["accel"], 10.0, -0.0168)])
-    off = reproduction.run_figure(paper.figure_run("fig05", duration_s=0.5))
+    off = reproduction.run_figure(paper.figure_run("fig05", duration_s=0.5), KNOWN)
     assert _published_marks(show.plot(off)) == []
 
 
@@ -164,7 +167,7 @@ def test_surface_marks_sit_at_their_swept_values():
     run = paper.figure_run("fig16", duration_s=10.0, sweep_values=np.arange(-50.0, 51.0, 25.0))
     assert not run.matches_paper          # a coarser sweep than the paper's
     run = paper.figure_run("fig16")
-    res = reproduction.run_figure(run)
+    res = reproduction.run_figure(run, KNOWN)
     marks = [(x, y) for _, x, y in _published_marks(show.plot(res))]
     assert sorted(marks) == [(-50.0, 0.001039), (50.0, -0.001039)]
 
@@ -173,7 +176,7 @@ def test_surface_marks_sit_at_their_swept_values():
 
 def test_model_output_rows_and_text():
     run = paper.figure_run("fig03", SimOptions(seed=3), duration_s=1.0)
-    res = reproduction.run_figure(run)
+    res = reproduction.run_figure(run, KNOWN)
     rows = _rows(res)
     # MEMS output - input: (10 + B + S a)(1 + dK/K) - 10 on average; B = 1, S a = 0.2/g
     assert_allclose(rows["fig03.mems.deviation_mean"]["value"], (11 + 0.2 / G) * 1.01 - 10,
@@ -188,14 +191,17 @@ def test_model_output_rows_and_text():
 
 
 def test_what_we_see_states_the_published_comparison_from_the_numbers():
-    res = reproduction.run_figure(paper.figure_run("fig08", SimOptions(seed=8)))
+    res = reproduction.run_figure(paper.figure_run("fig08", SimOptions(seed=8)), KNOWN)
     text = show.what_we_see(res).data
     # face value -1 deg; the paper -0.4; explained (known explanation): -0.5 deg, outside
     # the printed interval [-0.45, -0.35]
     assert "`fig08.mems.scale`: reproduced **-1 deg**" in text
     assert "paper / reproduced = 0.4" in text
-    assert "under known -0.5 deg, outside the interval [-0.45, -0.35]" in text
-    off = reproduction.run_figure(paper.figure_run("fig08", duration_s=0.5))
+    assert ("under known -0.5 deg (paper / explained = 0.8), outside the interval "
+            "[-0.45, -0.35]") in text
+    # the known explanation is no fitted hypothesis: no test verdict is claimed for it
+    assert "as a test" not in text
+    off = reproduction.run_figure(paper.figure_run("fig08", duration_s=0.5), KNOWN)
     assert "no published number applies" in show.what_we_see(off).data
     assert "`fig08.mems.scale`" not in show.what_we_see(off).data
 
@@ -222,17 +228,18 @@ def test_a_noise_dominated_agreement_is_called_so():
     # +50 deg/s the noise-free value is -((50 + B)(1 + 2e-4) - 50) x 5 s with B = 1.7e-6 x 300
     # deg/s, i.e. -0.05255 deg, and the noise sigma 0.0084 sqrt(5 s) (1 + 2e-4) = 0.01879 deg:
     # |value| < 3 sigma, so the text must not count the agreement
-    res = reproduction.run_figure(paper.figure_run("fig12", SimOptions(seed=12)))
+    res = reproduction.run_figure(paper.figure_run("fig12", SimOptions(seed=12)), KNOWN)
     expected = -((50 + 1.7e-6 * 300) * (1 + 2e-4) - 50) * 5
     j = int(np.argmin(np.abs(res.x - 50.0)))
     assert_allclose(res.explained_final_deg[j], expected, rtol=1e-9)
     assert_allclose(res.explained_sigma_final_deg, 0.0084 * np.sqrt(5) * (1 + 2e-4), rtol=1e-9)
     text = show.what_we_see(res).data
     line = next(s for s in text.splitlines() if s.startswith("- `fig12.fog.total.p50`"))
-    assert "noise sigma is 0.0188 deg (36% of the noise-free value): noise-dominated" in line
+    assert ("N sqrt(t) noise sigma is 0.0188 deg (36% of the noise-free value): "
+            "noise-dominated at that level") in line
     # a deterministic figure has no such remark
     assert "noise-dominated" not in show.what_we_see(
-        reproduction.run_figure(paper.figure_run("fig16"))).data
+        reproduction.run_figure(paper.figure_run("fig16"), KNOWN)).data
 
 
 def test_model_output_gyros_have_independent_noise():
@@ -242,3 +249,24 @@ def test_model_output_gyros_have_independent_noise():
     dev = {g: res.output_dps[g] - res.input_dps for g in res.run.gyros}
     r = np.corrcoef(dev["MEMS"], dev["FOG"])[0, 1]
     assert abs(r) < 5 / np.sqrt(1000)          # 1000 samples: |r| ~ 1/sqrt(n) if independent
+
+
+def test_what_we_see_gives_the_size_of_a_miss_and_comments_a_far_star():
+    # Fig. 5 under the fitted explanation: the acceleration term is -S a_r c t to first order,
+    # S = 0.02 (deg/s)/g, a_r = 10 m/s^2, t = 10 s; the paper prints -0.0168 deg
+    expl = comparison.explanation()
+    res = reproduction.run_figure(paper.figure_run("fig05", SimOptions(seed=5)), expl)
+    c = expl.time_scale
+    e = float(res.explained_deg["accel"][-1])
+    assert_allclose(e, -0.02 * 10 / G * 10 * c, rtol=5e-3)   # first order vs the exact form
+    ratio = -0.0168 / e
+    line = next(s for s in show.what_we_see(res).data.splitlines()
+                if s.startswith("- `fig05.mems.accel`"))
+    assert f"paper / explained = {ratio:.4g}" in line
+    assert f"**miss** (resolution {0.00005 / 0.0168:.2%}" in line
+    assert f"({1 / ratio:.2g}-fold)" in line and "4.9-fold" in line
+    assert "the star lies **4.9-fold** from the explanation's curve" in line
+    # a hit has no such comment
+    hit = next(s for s in show.what_we_see(res).data.splitlines()
+               if s.startswith("- `fig05.mems.bias`"))
+    assert "star lies" not in hit

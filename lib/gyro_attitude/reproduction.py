@@ -4,8 +4,9 @@ A figure notebook resolves its conditions with paper.figure_run (the paper's, or
 overrides), and run_figure does the rest: the gyro model's output for Fig. 3, one run per error
 source for the breakdown figures (Figs. 5-10), one batched run per swept value for the surfaces
 (Figs. 11-17). Beside each simulated curve it computes the exact noise-free closed form, the
-closed-form noise sigma, and the curve of the best-supported explanation of the paper's numbers
-(comparison.explanation), so that a figure can show all three. Results are plain dataclasses;
+closed-form noise sigma, and the curve of the explanation of the paper's numbers it is given
+(the caller passes comparison.explanation(): drawing a figure does not run the fit itself), so
+that a figure can show all three. Results are plain dataclasses;
 gyro_attitude.report.paper_figures draws and describes them.
 
 API
@@ -22,7 +23,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from . import closed_form, comparison, experiment
+from . import closed_form, experiment
 from ._validate import grid_index
 from .experiment import BREAKDOWN_SOURCES, ErrorRun
 from .paper import FigureRun
@@ -73,7 +74,9 @@ class BreakdownResult:
         Closed-form std of the noise part (noisy panels only).
     explained_deg, explained_sigma_deg : dict panel -> ndarray, shape (n_times,)
         The same under the explanation of the paper's numbers.
-    explanation : comparison.Explanation
+    explanation : object
+        The explanation given to run_figure (comparison.Explanation or any object with its
+        error_deg, noise_sigma_deg, hypothesis and time_scale).
     """
 
     run: FigureRun
@@ -131,7 +134,7 @@ class SurfaceResult:
         return float(self.final_deg[grid_index(self.x, x, "x", "swept value")])
 
 
-def _model_output(run: FigureRun) -> ModelOutputResult:
+def _model_output(run: FigureRun, expl=None) -> ModelOutputResult:
     out, dev_mean, dev_std, out_mean = {}, {}, {}, {}
     t = inp = None
     for i, g in enumerate(run.gyros):
@@ -147,11 +150,10 @@ def _model_output(run: FigureRun) -> ModelOutputResult:
     return ModelOutputResult(run, t, inp, out, dev_mean, dev_std, out_mean)
 
 
-def _breakdown(run: FigureRun) -> BreakdownResult:
+def _breakdown(run: FigureRun, expl) -> BreakdownResult:
     conv, fs = run.options.conventions, run.options.fs_hz
     runs = experiment.source_breakdown(run.gyro, run.rate_dps, run.accel_ms2, run.duration_s,
                                        run.spec.panels, run.options)
-    expl = comparison.explanation()
     closed, sigma, e_mean, e_sig = {}, {}, {}, {}
     for key, r in runs.items():
         src = BREAKDOWN_SOURCES[key]
@@ -165,7 +167,7 @@ def _breakdown(run: FigureRun) -> BreakdownResult:
     return BreakdownResult(run, runs, closed, sigma, e_mean, e_sig, expl)
 
 
-def _surface(run: FigureRun) -> SurfaceResult:
+def _surface(run: FigureRun, expl) -> SurfaceResult:
     spec, conv, fs = run.spec, run.options.conventions, run.options.fs_hz
     src = spec.sources
     x = run.sweep_values
@@ -175,7 +177,6 @@ def _surface(run: FigureRun) -> SurfaceResult:
     else:
         er = experiment.accel_sweep(run.gyro, x, run.rate_dps, run.duration_s, src, run.options)
         pairs = [(run.rate_dps, xv) for xv in x]
-    expl = comparison.explanation()
     t_end = np.array([er.t_s[-1]])
     closed = np.array([closed_form.exact_constant_error_deg(run.gyro, r, a, t_end, src,
                                                             conv)[-1, 0] for r, a in pairs])
@@ -188,12 +189,23 @@ def _surface(run: FigureRun) -> SurfaceResult:
     return SurfaceResult(run, x, er, closed, explained, sig, e_sig, expl)
 
 
-def run_figure(run: FigureRun):
+def run_figure(run: FigureRun, explanation=None):
     """Compute a figure under the conditions of ``run``.
+
+    Parameters
+    ----------
+    run : paper.FigureRun
+    explanation : comparison.Explanation, optional
+        The explanation whose curves Figs. 5-17 draw beside the face value (required for
+        them; Fig. 3 needs none).
 
     Returns
     -------
     ModelOutputResult, BreakdownResult or SurfaceResult, by run.spec.kind.
     """
+    kind = run.spec.kind
+    if kind != "model_output" and explanation is None:
+        raise ValueError(f"explanation: {run.spec.figure} draws the explanation's curves; pass "
+                         "comparison.explanation() (or another Explanation)")
     return {"model_output": _model_output, "breakdown": _breakdown,
-            "surface": _surface}[run.spec.kind](run)
+            "surface": _surface}[kind](run, explanation)

@@ -29,12 +29,13 @@ import numpy as np
 import matplotlib.pyplot as plt
 from IPython.display import Image, Markdown
 
-from .. import comparison, paper
+from .. import comparison, evidence, paper
 from .._validate import grid_index
 from ..experiment import SimOptions
 from ..paper import FigureRun
 from ..reproduction import BreakdownResult, ModelOutputResult, SurfaceResult
 from .. import results_contract as contract
+from . import comparison as report_comparison
 from .style import (EXPLAINED_STYLE, GYRO_COLOURS, OKABE_ITO, SOURCE_COLOURS, SOURCE_LABELS,
                     mark_published, savefig)
 
@@ -43,7 +44,8 @@ __all__ = ["PAPER_CONDITIONS", "conditions_label", "result_rows", "write_results
 
 PAPER_CONDITIONS = contract.PAPER_CONDITIONS
 RESULT_COLUMNS = contract.RESULT_COLUMNS
-N_SIGMA = 3.0
+N_SIGMA = comparison.NOISE_BAND_SIGMA
+FAR_FACTOR = 1.5    # a star this many times off its explanation curve gets a comment
 GYRO_TEXT = {"MEMS": "Gyro MEMS", "FOG": "FOG", "laser": "Gyro laser"}
 
 
@@ -206,7 +208,7 @@ def _plot_surface(result: SurfaceResult):
                else "acceleration $a_r$ [m/s$^2$]")
     t, err = result.error_run.t_s, np.asarray(result.error_run.roll_error_deg)
     marks = paper.published_for_figure(spec.figure) if run.matches_paper else []
-    fig = plt.figure(figsize=(10.5, 4.2))
+    fig = plt.figure(figsize=(10.5, 4.8))
     ax3 = fig.add_subplot(1, 2, 1, projection="3d")
     step_t = max(1, len(t) // 100)
     tt, xx = np.meshgrid(t[::step_t], result.x)
@@ -217,7 +219,7 @@ def _plot_surface(result: SurfaceResult):
                     edgecolor="black", depthshade=False)
     ax3.set_xlabel("time [s]")
     ax3.set_ylabel(x_label)
-    ax3.set_zlabel("roll error [deg]")
+    ax3.set_zlabel("roll error [deg]", labelpad=14)   # clear of the z offset (1e-3)
     ax3.set_title("roll error surface (face value)", loc="left")
     ax = fig.add_subplot(1, 2, 2)
     if result.noise_sigma_final_deg > 0:
@@ -233,12 +235,19 @@ def _plot_surface(result: SurfaceResult):
             **EXPLAINED_STYLE)
     for i, p in enumerate(marks):
         mark_published(ax, p.x, p.value, "paper" if i == 0 else None)
-        ax.annotate(p.printed, (p.x, p.value), textcoords="offset points", xytext=(6, 6),
-                    fontsize=7.5)
+        j = grid_index(result.x, p.x, "x", "swept value")
+        e = float(result.explained_final_deg[j])
+        r = p.value / e if e else float("inf")
+        far = not (1 / FAR_FACTOR < r < FAR_FACTOR)
+        ax.annotate(p.printed + (f" (paper/explained {r:.3g})" if far else ""), (p.x, p.value),
+                    textcoords="offset points", xytext=(6, 6), fontsize=7.5,
+                    fontweight="bold" if far else "normal")
     ax.set_xlabel(x_label)
     ax.set_ylabel(f"roll error at t = {t[-1]:g} s [deg]")
     ax.set_title("final-time slice", loc="left")
-    ax.legend(loc="best", fontsize=7, markerscale=0.6)
+    # below the axes: inside, the legend's star could sit on a curve
+    ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.16), ncol=2, fontsize=7,
+              markerscale=0.6)
     fig.suptitle(_title(run))
     fig.tight_layout()
     return fig
@@ -312,20 +321,42 @@ def run_text(run: FigureRun) -> Markdown:
     return Markdown("\n\n".join(lines))
 
 
+def _tests(expl):
+    """The paper's numbers as tests of the explanation (evidence.tests), or None when the
+    explanation is not one of comparison.HYPOTHESES (then there is no fit to test)."""
+    if not isinstance(getattr(expl, "hypothesis", None), comparison.Hypothesis):
+        return None
+    return evidence.tests(comparison.evaluate_hypothesis(expl.hypothesis))
+
+
 def _compare_line(p, reproduced: float, explained: float, sigma: float, expl,
                   explained_sigma: float = 0.0) -> str:
     lo, hi = p.interval
     inside = lo <= explained <= hi
+    ratio = p.value / explained if explained else float("inf")
     s = (f"- `{p.id}`: reproduced **{reproduced:.4g} deg** at face value, paper {p.printed} deg "
          f"(paper / reproduced = {p.value / reproduced:.3g}); under {expl.hypothesis.name} "
-         f"{explained:.4g} deg, {'inside' if inside else 'outside'} the interval "
+         f"{explained:.4g} deg (paper / explained = {ratio:.4g}), "
+         f"{'inside' if inside else 'outside'} the interval "
          f"[{lo:g}, {hi:g}] the printed digits allow")
     if sigma > 0:
         s += f"; noise sigma at face value {sigma:.3g} deg"
+    t = _tests(expl)
+    m = t.numbers.get(p.id) if t is not None else None
     if explained_sigma > 0 and abs(explained) < comparison.NOISE_BAND_SIGMA * explained_sigma:
-        s += (f"; under the explanation the noise sigma is {explained_sigma:.3g} deg "
-              f"({explained_sigma / abs(explained):.0%} of the noise-free value): "
-              "noise-dominated, so the agreement carries no weight as a test")
+        s += (f"; under the explanation the N sqrt(t) noise sigma is {explained_sigma:.3g} deg "
+              f"({explained_sigma / abs(explained):.0%} of the noise-free value)")
+        if m is not None and m.noise_source == "shown":
+            s += (f", but the paper's noisy {p.gyro} numbers show noise at most "
+                  f"{t.noise[p.gyro].shown_factor:.2g} of it, so at the level that applies "
+                  "the number is a test")
+        else:
+            s += ": noise-dominated at that level"
+    if m is not None and m.role == "predicted":
+        s += (f"; as a test of the {t.group_of(p.id).label}: **{m.verdict}** (resolution "
+              f"{m.resolution:.2%}; {report_comparison.miss_size(m)})")
+        if m.factor >= FAR_FACTOR:
+            s += (f"; the star lies **{m.factor:.2g}-fold** from the explanation's curve")
     return s + "."
 
 
