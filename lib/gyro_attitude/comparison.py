@@ -62,6 +62,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field, replace
 from functools import lru_cache
+from types import MappingProxyType
 from typing import Callable, Mapping, Sequence
 
 import numpy as np
@@ -538,9 +539,9 @@ class Evaluation:
     role : dict id -> str
         "fitted" for the numbers c was fitted on, else "predicted".
     evidence : dict id -> Evidence
-    own : dict id -> float
-        The own c (under the hypothesis' conventions; NaN: signs differ) of the numbers whose
-        own c has been needed so far (a cache, filled by fits and leave_one_out).
+    own : mapping id -> float
+        The own c of every number under the hypothesis' conventions (NaN: signs differ), for
+        a hypothesis with a free factor (empty without one); read-only.
     """
 
     hypothesis: Hypothesis
@@ -611,16 +612,16 @@ def _evaluate(h: Hypothesis, nums: dict, fs_hz: float) -> Evaluation:
     fit = None
     c = 1.0
     if h.fit_time_scale:
+        own = {i: own_time_scale(n, conv) for i, n in nums.items()}
         train = {i: nums[i] for i in h.train if i in nums}
         fit = fit_time_scale(train, conv, own)
-        own.update(fit.own)
         c = fit.time_scale
     explained = {i: model_deg(n, conv, c) for i, n in nums.items()}
     sigma = {i: model_noise_sigma_deg(n, conv, c, fs_hz) for i, n in nums.items()}
     used = fit.used if fit is not None else ()
     role = {i: ("fitted" if i in used else "predicted") for i in nums}
     evidence = classify_evidence(nums, explained, sigma)
-    return Evaluation(h, fit, c, nums, explained, sigma, role, evidence, own)
+    return Evaluation(h, fit, c, nums, explained, sigma, role, evidence, MappingProxyType(own))
 
 
 @lru_cache(maxsize=16)
@@ -701,24 +702,15 @@ class LeaveOneOut:
         return (min(v), max(v))
 
 
-_LOO_CACHE: dict = {}
-
-
 def leave_one_out(ev: Evaluation) -> LeaveOneOut:
-    """Leave-one-out over an evaluation's usable numbers (cached per evaluation).
+    """Leave-one-out over an evaluation's usable numbers.
 
-    For a hypothesis with a free factor, c is refitted (fit_time_scale) on the other usable
-    numbers for each one left out; without one every number is a prediction at c = 1.
+    For a hypothesis with a free factor, c is refitted (fit_time_scale, from the evaluation's
+    own c) on the other usable numbers for each one left out; without one every number is a
+    prediction at c = 1. Nothing is cached or written back into the evaluation.
     """
-    hit = _LOO_CACHE.get(id(ev))
-    if hit is not None and hit[0] is ev:
-        return hit[1]
     ids = ev.usable
     conv = ev.hypothesis.conventions
-    if ev.hypothesis.fit_time_scale:
-        for i in ids:
-            if i not in ev.own:
-                ev.own[i] = own_time_scale(ev.numbers[i], conv)
     cs, pred = {}, {}
     for i in ids:
         if ev.hypothesis.fit_time_scale:
@@ -732,7 +724,6 @@ def leave_one_out(ev: Evaluation) -> LeaveOneOut:
                       {i: _log_error(ev.numbers[i].value, pred[i]) for i in ids},
                       {i: within_rel_tol(pred[i], ev.numbers[i].value) for i in ids},
                       {i: in_digits(pred[i], ev.numbers[i].interval) for i in ids})
-    _LOO_CACHE[id(ev)] = (ev, out)
     return out
 
 
@@ -797,7 +788,6 @@ def cross_validation(ev: Evaluation, groups: Sequence[str] = ("bias", "scale_fac
     out = []
     for a, b in (groups, groups[::-1]):
         fit = fit_time_scale(by[a], conv, ev.own)
-        ev.own.update(fit.own)
         pred = {i: model_deg(n, conv, fit.time_scale) for i, n in by[b].items()}
         out.append(CrossFit(a, b, fit, tuple(by[b]), pred,
                             {i: within_rel_tol(pred[i], by[b][i].value) for i in by[b]},
