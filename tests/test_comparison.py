@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 from numpy.testing import assert_allclose
 
-from gyro_attitude import closed_form
+from gyro_attitude import closed_form, paper
 from gyro_attitude import comparison as cmp
 from gyro_attitude.sensors import Conventions, ErrorSources
 
@@ -420,3 +420,38 @@ def test_claim_verdicts_with_missing_inputs_are_not_evaluated():
     assert v["claim.three_axes"].status == "does not hold"
     assert "rotation_ratio" not in v["claim.three_axes"].numbers
     assert v["claim.noise_orders"].status == "not evaluated"
+
+
+# --------------------------------------------------------------------------- no flips at 1e-12
+
+@pytest.mark.parametrize("f", [1 + 1e-12, 1 - 1e-12])
+def test_rules_do_not_flip_on_a_1e12_perturbation_at_their_thresholds(f):
+    # each input sits exactly on its threshold, then is nudged by 1e-12 relative
+    assert cmp.within_rel_tol(1.05 * f, 1.0) == cmp.within_rel_tol(1.05, 1.0) is True
+    assert cmp.in_digits(-0.45 * f, (-0.45, -0.35)) == cmp.in_digits(-0.45, (-0.45, -0.35))
+    assert cmp.in_digits(-0.35 * f, (-0.45, -0.35)) is True
+    assert cmp.is_noise_dominated(0.3 * f, 0.1) == cmp.is_noise_dominated(0.3, 0.1) is False
+    assert cmp.is_noise_dominated(0.0, 0.0) is False and cmp.is_noise_dominated(1e-300, 0.0) \
+        is False
+    # mirror: model sum exactly half the digits
+    assert cmp.is_mirror_duplicate(1.0 + 0.05 * f, -1.0, -1.0, (0.95, 1.05)) == \
+        cmp.is_mirror_duplicate(1.05, -1.0, -1.0, (0.95, 1.05)) is True
+    assert cmp.is_noise_duplicate(1.0, 1.0 + 0.35 * f, 1.0, 1.0, 0.1, (0.9, 1.1)) == \
+        cmp.is_noise_duplicate(1.0, 1.35, 1.0, 1.0, 0.1, (0.9, 1.1)) is True
+    # status: reproduced at exactly 5 %, explained at exactly 3 sigma
+    assert cmp.status_of(1.0, 1.05 * f) == "reproduced"
+    assert cmp.status_of(1.0, 9.0, 1.0 + 0.3 * f, None, 0.0, 0.5) == "explained"
+
+
+@pytest.mark.parametrize("f", [1 + 1e-12, 1 - 1e-12])
+def test_claims_do_not_flip_on_a_1e12_perturbation(f):
+    # claim.bias_orders: ratios of exactly 10^3.5 and 10^2.5 sit on the +-0.5 edges
+    names = {g: paper.result_id(fig, g, "bias") for fig, g in
+             (("fig05", "MEMS"), ("fig06", "FOG"), ("fig07", "laser"))}
+    base = {names["MEMS"]: 10 ** 3.5, names["FOG"]: 1.0, names["laser"]: 10 ** -2.5}
+    nudged = dict(base, **{names["MEMS"]: 10 ** 3.5 * f})
+    assert cmp.claim_verdicts(nudged)["claim.bias_orders"].status == \
+        cmp.claim_verdicts(base)["claim.bias_orders"].status == "holds"
+    for mr, want in ((1.5, "holds"), (3.0, "partly")):
+        assert cmp.claim_verdicts({"three_axes.max_ratio": mr * f})["claim.three_axes"].status \
+            == want

@@ -328,3 +328,58 @@ def test_discrepancies_notebook_has_no_typed_winner():
     assert "figure_path" in params and "results_path" in params
     code = "".join("".join(c["source"]) for c in nb["cells"] if c["cell_type"] == "code")
     assert "write_results" in code and "readme_path" in code
+
+
+# --------------------------------------------------------------------------- the headline
+
+def test_headline_by_hand(paper_study):
+    text = rc.headline(paper_study)
+    # 20 numbers; the three bias numbers fit c; 17 others test 4 terms (laser, FOG and MEMS
+    # scale factor, MEMS acceleration sensitivity)
+    assert text.startswith("Of the paper's 20 numbers, 3 (MEMS bias, FOG bias, laser bias) fit "
+                           "the one free factor c = 0.4006, and the other 17 test 4 independent "
+                           "quantities under span = range and one time factor c (H3 or H4: "
+                           "indistinguishable, the curves use H4)")
+    # laser hit: 0.001039 / 0.0010415 = 0.99759 -> 0.24 % off; resolution 0.0000005 / 0.001039
+    assert ("the laser scale factor hits (fig16.laser.scale.p50 0.24% off at resolution "
+            "0.05%; 5 numbers hit)") in text
+    # FOG: fig12 p50 -0.0411 / -0.0410797 -> 0.05 % off; fig09 -0.0824 / -0.0080116 = 10.29
+    assert "the FOG scale factor is contradictory: fig12.fog.total.p50 0.05% off" in text
+    assert "fig09.fog.scale paper/explained = 10.3 (10-fold) misses" in text
+    # MEMS acceleration: -0.0168 / -0.081696 = 0.2056 -> 4.9-fold; -0.08 / -0.40848 = 0.1958
+    assert ("the MEMS acceleration sensitivity misses (fig05.mems.accel paper/explained = "
+            "0.206 (4.9-fold); fig17.mems.accel.a50 paper/explained = 0.196 (5.1-fold))") in text
+    # MEMS scale: Fig. 11 +50: -4.0216 / -4.10834 -> 2.11 % off at 12 sigma; -50: x2.12
+    assert ("the MEMS scale factor misses (fig11.mems.total.p50 2.11% off, 12 sigma; "
+            "fig11.mems.total.m50 paper/explained = 2.12 (2.1-fold), 16 sigma; its 3 one-digit "
+            "numbers are consistent within +-12.5% to +-25.0%)") in text
+    # the order: hits, contradictory, weak, misses
+    assert text.index("laser scale factor hits") < text.index("FOG scale factor is") < \
+        text.index("MEMS acceleration sensitivity misses")
+    assert "Of the 6 qualitative claims, at face value 3 hold, 3 hold partly and 0 do not hold" \
+        in text
+    assert ("3 change verdict under the explanation or on the paper's own numbers "
+            "(claim.noise_orders, claim.optical_bias_vs_noise, claim.scale_one_order)") in text
+
+
+def test_claims_three_ways_by_hand(paper_study):
+    by = paper_study.claims_by_setup
+    assert list(by) == ["face value", "explanation", "paper's numbers"]
+    face, expl = by["face value"]["claim.optical_bias_vs_noise"], \
+        by["explanation"]["claim.optical_bias_vs_noise"]
+    # face: log10(0.0266 / 0.0051002) = 0.717 orders, within 1
+    assert_allclose(face.numbers["fog_orders"], math.log10(0.0266 / 0.005100226987), rtol=1e-6)
+    assert face.status == "holds"
+    # explanation: sigma 0.0084 sqrt(0.40058 x 10 s) = 0.016816 vs |bias| 0.0010215: 1.22
+    sig = 0.0084 * math.sqrt(0.4005800574530509 * 10)
+    assert_allclose(expl.numbers["fog_orders"], math.log10(sig / 0.001021479147), rtol=1e-6)
+    assert expl.status == "partly"
+    # scale_one_order on the paper's numbers: FOG log10(0.0411 / 0.001) = 1.614 (the FOG noise
+    # shown is below the bias); within 0.5 of 1? no -> with laser also off: does not hold
+    sc = by["paper's numbers"]["claim.scale_one_order"]
+    assert_allclose(sc.numbers["fog_orders"], math.log10(0.0411 / 0.001), rtol=1e-9)
+    assert sc.status == "does not hold"
+    frame = rc.frame_of(paper_study).set_index("id")
+    assert frame.loc["claim.scale_one_order", "status_explanation"] == "does not hold"
+    assert "The verdict depends on the set-up" in frame.loc["claim.scale_one_order", "note"]
+    assert "depends on the set-up" not in frame.loc["claim.bias_orders", "note"]

@@ -33,8 +33,9 @@ status
 
 API
 ---
-REL_TOL, NOISE_BAND_SIGMA, ROLES, EVIDENCE, STATUSES, NOT_RUN, CHOICE_CRITERION
-    The thresholds, the labels, the rule that chooses an explanation.
+REL_TOL, NOISE_BAND_SIGMA, RULE_RTOL, ROLES, EVIDENCE, STATUSES, NOT_RUN, CHOICE_CRITERION
+    The thresholds, the tolerance every rule compares with, the labels, the rule that
+    chooses an explanation.
 Number, paper_numbers, BIAS_IDS, SCALE_IDS
     A published number as the comparison needs it (conditions, value, printed interval).
 model_deg, model_noise_sigma_deg
@@ -73,7 +74,7 @@ from ._validate import check_positive
 from .experiment import SimOptions
 from .sensors import Conventions, ErrorSources, GyroSpec, get_gyro
 
-__all__ = ["REL_TOL", "NOISE_BAND_SIGMA", "ROLES", "EVIDENCE", "STATUSES", "NOT_RUN",
+__all__ = ["REL_TOL", "NOISE_BAND_SIGMA", "RULE_RTOL", "distinguish", "ROLES", "EVIDENCE", "STATUSES", "NOT_RUN",
            "CHOICE_CRITERION", "Number", "paper_numbers", "BIAS_IDS", "SCALE_IDS", "model_deg",
            "model_noise_sigma_deg", "within_rel_tol", "in_digits", "is_noise_dominated",
            "is_mirror_duplicate", "is_noise_duplicate", "duplicate_partners", "Evidence",
@@ -85,6 +86,9 @@ __all__ = ["REL_TOL", "NOISE_BAND_SIGMA", "ROLES", "EVIDENCE", "STATUSES", "NOT_
 
 REL_TOL = 0.05            # the 5 % rule
 NOISE_BAND_SIGMA = 3.0    # noise-dominated below 3 sigma; reproduced inside +-3 sigma
+# every rule compares with this relative tolerance: a value within 1e-9 (relative) of a
+# threshold is on the threshold, so no label flips on rounding (1e-12 perturbations)
+RULE_RTOL = 1e-9
 ROLES = ("fitted", "predicted")
 EVIDENCE = ("independent", "duplicate", "noise-dominated")
 NOT_RUN = "not run under the paper's conditions"
@@ -201,24 +205,32 @@ def model_noise_sigma_deg(number: Number, conventions: Conventions = Conventions
 
 # --------------------------------------------------------------------------- rules
 
+def _le(a: float, b: float) -> bool:
+    """a <= b, with b's tolerance RULE_RTOL |b| (rounding at the threshold is a tie)."""
+    return bool(a <= b + RULE_RTOL * abs(b))
+
+
 def within_rel_tol(value: float, published: float, rel_tol: float = REL_TOL) -> bool:
     """The 5 % rule: |value - published| <= rel_tol |published| (False for non-finite)."""
     if value is None or not np.isfinite(value):
         return False
-    return bool(abs(value - published) <= rel_tol * abs(published))
+    return _le(abs(value - published), rel_tol * abs(published))
 
 
 def in_digits(value: float, interval: tuple[float, float]) -> bool:
     """True when value lies in the printed-digits interval (low, high), ends included."""
     if value is None or not np.isfinite(value):
         return False
-    return bool(interval[0] <= value <= interval[1])
+    tol = RULE_RTOL * max(abs(interval[0]), abs(interval[1]))
+    return bool(interval[0] - tol <= value <= interval[1] + tol)
 
 
 def is_noise_dominated(deterministic_deg: float, noise_sigma_deg: float) -> bool:
-    """True when |deterministic part| < NOISE_BAND_SIGMA x noise sigma (and sigma > 0)."""
-    return bool(noise_sigma_deg > 0
-                and abs(deterministic_deg) < NOISE_BAND_SIGMA * noise_sigma_deg)
+    """True when |deterministic part| < NOISE_BAND_SIGMA x noise sigma (beyond RULE_RTOL).
+
+    Without noise (sigma 0) nothing is noise-dominated: 0 < 0 is false.
+    """
+    return not _le(NOISE_BAND_SIGMA * noise_sigma_deg, abs(deterministic_deg))
 
 
 def is_mirror_duplicate(model_value_deg: float, partner_model_deg: float,
@@ -230,7 +242,7 @@ def is_mirror_duplicate(model_value_deg: float, partner_model_deg: float,
     -partner_published lies in its interval.
     """
     half = (interval[1] - interval[0]) / 2
-    return bool(abs(model_value_deg + partner_model_deg) <= half
+    return bool(_le(abs(model_value_deg + partner_model_deg), half)
                 and in_digits(-partner_published, interval))
 
 
@@ -245,8 +257,8 @@ def is_noise_duplicate(published: float, partner_published: float, model_value_d
     |published - partner published| <= allowance.
     """
     allow = NOISE_BAND_SIGMA * noise_sigma_deg + (interval[1] - interval[0]) / 2
-    return bool(abs(model_value_deg - partner_model_deg) <= allow
-                and abs(published - partner_published) <= allow)
+    return bool(_le(abs(model_value_deg - partner_model_deg), allow)
+                and _le(abs(published - partner_published), allow))
 
 
 def duplicate_partners(numbers) -> dict[str, list[tuple[str, str]]]:
@@ -418,7 +430,7 @@ def _consensus(own: Mapping[str, float]) -> tuple:
     ids = [i for i, c in own.items() if np.isfinite(c)]
     best, best_key = (), None
     for k in ids:
-        inl = tuple(j for j in ids if abs(own[j] / own[k] - 1.0) <= REL_TOL)
+        inl = tuple(j for j in ids if _le(abs(own[j] / own[k] - 1.0), REL_TOL))
         dev = sum(math.log(own[j] / own[k]) ** 2 for j in inl)
         key = (-len(inl), dev)
         if best_key is None or key < best_key:
@@ -991,7 +1003,7 @@ def distinguish(choice: Choice, loo: Mapping[str, "LeaveOneOut"]) -> Choice:
     worst = max(err.values())
     sorted_err = sorted(err.values())
     gap = sorted_err[1] - sorted_err[0] if len(sorted_err) > 1 else math.inf
-    distinct = best == choice.winner and gap > worst / math.sqrt(2 * len(kept))
+    distinct = best == choice.winner and not _le(gap, worst / math.sqrt(2 * len(kept)))
     return replace(choice, unexplained=unexplained, explained_loo_error=err,
                    distinguished=bool(distinct),
                    decided_by=choice.decided_by if distinct else "indistinguishable")
@@ -1042,13 +1054,13 @@ def status_of(published: float, reproduced: float | None, explained: float | Non
     if within_rel_tol(reproduced, published):
         return "reproduced"
     if deterministic is not None and is_noise_dominated(deterministic, noise_sigma) \
-            and abs(published - deterministic) <= NOISE_BAND_SIGMA * noise_sigma:
+            and _le(abs(published - deterministic), NOISE_BAND_SIGMA * noise_sigma):
         return "reproduced"
     if explained is not None and np.isfinite(explained):
         if within_rel_tol(explained, published):
             return "explained"
         if is_noise_dominated(explained, explained_sigma) \
-                and abs(published - explained) <= NOISE_BAND_SIGMA * explained_sigma:
+                and _le(abs(published - explained), NOISE_BAND_SIGMA * explained_sigma):
             return "explained"
     return "not reproduced"
 
@@ -1133,21 +1145,21 @@ def claim_verdicts(values: Mapping[str, float]) -> dict[str, ClaimVerdict]:
 
     def bias_orders():
         o1, o2 = _orders(v[bias[0]], v[bias[1]]), _orders(v[bias[1]], v[bias[2]])
-        return (_grade([abs(o1 - 3) <= ORDERS_TOL, abs(o2 - 3) <= ORDERS_TOL]),
+        return (_grade([_le(abs(o1 - 3), ORDERS_TOL), _le(abs(o2 - 3), ORDERS_TOL)]),
                 dict(mems_over_fog=o1, fog_over_laser=o2))
     put("claim.bias_orders", bias, bias_orders)
 
     def noise_orders():
         om = abs(_orders(v[sig[0]], v[sig[1]]))
         ol = _orders(min(v[sig[0]], v[sig[1]]), v[sig[2]])
-        return (_grade([om <= COMPARABLE_ORDERS, abs(ol - 3) <= ORDERS_TOL]),
+        return (_grade([_le(om, COMPARABLE_ORDERS), _le(abs(ol - 3), ORDERS_TOL)]),
                 dict(mems_vs_fog=om, laser_below=ol))
     put("claim.noise_orders", sig, noise_orders)
 
     def fig3():
         s = {g: v[q] for g, q in _FIG3.items()}
         nd = {g: get_gyro(g).noise_density_dps_per_rtHz for g in ("MEMS", "FOG")}
-        return (_grade([s["laser"] < s["MEMS"], s["FOG"] < s["MEMS"]]),
+        return (_grade([not _le(s["MEMS"], s["laser"]), not _le(s["MEMS"], s["FOG"])]),
                 dict(laser_over_mems=s["laser"] / s["MEMS"], fog_over_mems=s["FOG"] / s["MEMS"],
                      fog_density=nd["FOG"], mems_density=nd["MEMS"]))
     put("claim.fig3_noise", tuple(_FIG3.values()), fig3)
@@ -1156,14 +1168,14 @@ def claim_verdicts(values: Mapping[str, float]) -> dict[str, ClaimVerdict]:
 
     def optical():
         r = {g: abs(_orders(v[b], v[s])) for g, (b, s) in opt.items()}
-        return (_grade([x <= COMPARABLE_ORDERS for x in r.values()]),
+        return (_grade([_le(x, COMPARABLE_ORDERS) for x in r.values()]),
                 dict(fog_orders=r["FOG"], laser_orders=r["laser"]))
     put("claim.optical_bias_vs_noise", tuple(x for p in opt.values() for x in p), optical)
 
     def scale_one():
         sc = {g: _orders(v[_SURFACE_P50[g]], max(abs(v[b]), v[s]))
               for g, (b, s) in opt.items()}
-        return (_grade([abs(x - 1) <= ORDERS_TOL for x in sc.values()]),
+        return (_grade([_le(abs(x - 1), ORDERS_TOL) for x in sc.values()]),
                 dict(fog_orders=sc["FOG"], laser_orders=sc["laser"]))
     put("claim.scale_one_order",
         tuple(_SURFACE_P50.values()) + tuple(x for p in opt.values() for x in p), scale_one)
@@ -1172,8 +1184,8 @@ def claim_verdicts(values: Mapping[str, float]) -> dict[str, ClaimVerdict]:
 
     def three():
         mr = v[THREE_AXES_MAX]
-        status = ("holds" if mr <= THREE_AXES_HOLDS else "partly" if mr <= THREE_AXES_PARTLY
-                  else "does not hold")
+        status = ("holds" if _le(mr, THREE_AXES_HOLDS) else "partly"
+                  if _le(mr, THREE_AXES_PARTLY) else "does not hold")
         nums = dict(max_ratio=mr)
         if rot:
             nums["rotation_ratio"] = max(rot)

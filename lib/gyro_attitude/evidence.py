@@ -74,7 +74,7 @@ __all__ = ["RULE_RTOL", "TIE_RTOL", "NOISE_SHOWN_CONFIDENCE", "VERDICTS", "GROUP
            "NumberTest", "group_verdict", "Group", "term_of", "Tests", "tests", "OwnC",
            "own_c_table", "c_agreement", "CLAIM_SETUPS", "claim_values"]
 
-RULE_RTOL = 1e-9          # a comparison that differs by less than this (relative) is a tie
+RULE_RTOL = cmp.RULE_RTOL  # a comparison that differs by less than this (relative) is a tie
 TIE_RTOL = 1e-6           # a tie factor unchanged within this when c doubles is structural
 NOISE_SHOWN_CONFIDENCE = 0.95
 VERDICTS = ("hit", "consistent (weak)", "miss")
@@ -122,12 +122,10 @@ def noise_levels(numbers: Mapping[str, "cmp.Number"], explained: Mapping[str, fl
                  sigma: Mapping[str, float]) -> dict[str, NoiseLevel]:
     """The noise level each gyro's noisy numbers show (module docstring, "noise level")."""
     out = {}
-    gyros = []
-    for i, n in numbers.items():
-        if sigma.get(i, 0.0) > 0 and n.gyro not in gyros:
-            gyros.append(n.gyro)
+    noisy = [i for i, n in numbers.items() if n.sources.noise]
+    gyros = list(dict.fromkeys(numbers[i].gyro for i in noisy))
     for g in gyros:
-        ids = tuple(i for i, n in numbers.items() if n.gyro == g and sigma.get(i, 0.0) > 0)
+        ids = tuple(i for i in noisy if numbers[i].gyro == g)
         z = {i: (numbers[i].value - explained[i]) / sigma[i] for i in ids}
         f = math.sqrt(sum(v * v for v in z.values())
                       / chi2.ppf(1 - NOISE_SHOWN_CONFIDENCE, len(ids)))
@@ -139,7 +137,7 @@ def noise_levels(numbers: Mapping[str, "cmp.Number"], explained: Mapping[str, fl
 # --------------------------------------------------------------------------- one number
 
 def judge(published: float, explained: float, half_width: float, sigma: float,
-          rel_tol: float = cmp.REL_TOL) -> str:
+          noisy: bool | None = None, rel_tol: float = cmp.REL_TOL) -> str:
     """The verdict on one number (module docstring, "verdict of a number").
 
     Parameters
@@ -150,14 +148,19 @@ def judge(published: float, explained: float, half_width: float, sigma: float,
         Half the printed-digits interval, deg.
     sigma : float
         The applied noise sigma, deg (0: noise off).
+    noisy : bool, optional
+        Whether the experiment has noise on (default: sigma is not 0); a noise-free number
+        is not judged by a noise band.
     """
-    if not (np.isfinite(explained) and abs(explained) > 0):
+    if noisy is None:
+        noisy = bool(sigma)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        r = np.float64(published) / np.float64(explained)
+    # an opposite sign (r < 0) or nothing explained (r infinite or NaN) is > 5 % off
+    if not np.isfinite(r) or exceeds(abs(r - 1), rel_tol):
         return "miss"
-    r = published / explained
-    if r <= 0 or exceeds(abs(r - 1), rel_tol):
-        return "miss"
-    if sigma > 0 and exceeds(abs(published - explained), half_width
-                             + cmp.NOISE_BAND_SIGMA * sigma):
+    if noisy and exceeds(abs(published - explained), half_width
+                         + cmp.NOISE_BAND_SIGMA * sigma):
         return "miss"
     if exceeds((half_width + cmp.NOISE_BAND_SIGMA * sigma) / abs(published), rel_tol):
         return "consistent (weak)"
@@ -404,9 +407,10 @@ def tests(ev: "cmp.Evaluation") -> Tests:
             role = ev.role[i]
             s = applied[i]
             lev = levels.get(n.gyro)
-            src = "none" if sigma.get(i, 0.0) <= 0 else lev.source
+            noisy = n.sources.noise
+            src = lev.source if noisy else "none"
             verdict = ("fitted" if role == "fitted" else
-                       judge(n.value, ev.explained[i], n.half_width, s))
+                       judge(n.value, ev.explained[i], n.half_width, s, noisy))
             out[i] = NumberTest(i, key, role, n.value, ev.explained[i], n.half_width, s,
                                 sigma.get(i, 0.0), src, tie, verdict)
         members = tuple(out[i] for i in ids)
