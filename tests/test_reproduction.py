@@ -270,3 +270,18 @@ def test_what_we_see_gives_the_size_of_a_miss_and_comments_a_far_star():
     hit = next(s for s in show.what_we_see(res).data.splitlines()
                if s.startswith("- `fig05.mems.bias`"))
     assert "star lies" not in hit
+
+
+def test_surface_z_unit_carries_the_power_of_ten():
+    assert show._z_exponent(np.array([2.6e-3, -1e-3])) == -3
+    assert show._z_exponent(np.array([5e-5])) == -6
+    assert show._z_exponent(np.array([-4.0, 0.5])) == 0
+    assert show._z_exponent(np.array([0.01])) == 0
+    res = reproduction.run_figure(paper.figure_run("fig16"), KNOWN)
+    fig = show.plot(res)
+    ax3 = fig.axes[0]
+    assert ax3.get_zlabel() == "roll error [$10^{-3}$ deg]"
+    # the published stars are drawn in that unit: fig16 +50 deg/s at -0.001039 deg -> -1.039
+    zs = sorted(float(z) for coll in ax3.collections[1:] for z in coll._offsets3d[2])
+    assert_allclose(zs, [-1.039, 1.039], rtol=1e-9)
+    matplotlib.pyplot.close(fig)

@@ -201,6 +201,14 @@ def _plot_breakdown(result: BreakdownResult):
     return fig
 
 
+def _z_exponent(values) -> int:
+    """The power of ten (a multiple of 3) of the 3-D z unit: 0 unless |values| < 0.01."""
+    m = float(np.nanmax(np.abs(values))) if np.size(values) else 0.0
+    if not np.isfinite(m) or m >= 0.01 or m == 0.0:
+        return 0
+    return int(3 * np.floor(np.log10(m) / 3))
+
+
 def _plot_surface(result: SurfaceResult):
     run = result.run
     spec = run.spec
@@ -212,14 +220,18 @@ def _plot_surface(result: SurfaceResult):
     ax3 = fig.add_subplot(1, 2, 1, projection="3d")
     step_t = max(1, len(t) // 100)
     tt, xx = np.meshgrid(t[::step_t], result.x)
-    ax3.plot_surface(tt, xx, err[:, ::step_t], cmap="cividis", linewidth=0, antialiased=False,
+    # the z unit carries the power of ten: a 3-D axis draws its offset text over the z label
+    zexp = _z_exponent(err)
+    zs = 10.0 ** -zexp
+    ax3.plot_surface(tt, xx, err[:, ::step_t] * zs, cmap="cividis", linewidth=0,
+                     antialiased=False,
                      rcount=50, ccount=50)
     for p in marks:
-        ax3.scatter([p.t_s], [p.x], [p.value], marker="*", s=80, color=OKABE_ITO["orange"],
+        ax3.scatter([p.t_s], [p.x], [p.value * zs], marker="*", s=80, color=OKABE_ITO["orange"],
                     edgecolor="black", depthshade=False)
     ax3.set_xlabel("time [s]")
     ax3.set_ylabel(x_label)
-    ax3.set_zlabel("roll error [deg]", labelpad=14)   # clear of the z offset (1e-3)
+    ax3.set_zlabel("roll error [deg]" if zexp == 0 else f"roll error [$10^{{{zexp}}}$ deg]")
     ax3.set_title("roll error surface (face value)", loc="left")
     ax = fig.add_subplot(1, 2, 2)
     if result.noise_sigma_final_deg > 0:
