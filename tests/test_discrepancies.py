@@ -383,3 +383,62 @@ def test_claims_three_ways_by_hand(paper_study):
     assert frame.loc["claim.scale_one_order", "status_explanation"] == "does not hold"
     assert "The verdict depends on the set-up" in frame.loc["claim.scale_one_order", "note"]
     assert "depends on the set-up" not in frame.loc["claim.bias_orders", "note"]
+
+
+def test_fig11_note_numbers_by_hand(paper_study):
+    a = paper_study.fig11
+    note = rc.notes_of(paper_study)["fig11.mems.total.m50"]
+    # half difference (-0.2178 + 4.0216) / 2 = 1.9019 deg; the mean -2.1197 deg
+    assert_allclose(a.half_difference, 1.9019, rtol=1e-12)
+    assert_allclose(a.mean, -2.1197, rtol=1e-12)
+    assert "scale-factor term of 1.902 deg at 50 deg/s" in note
+    # with that term, each total is about the explained mean +- the published half difference
+    # (the cross terms (1 + dK/K) move them by under 1 %)
+    assert_allclose(a.m50_under_fraction, a.explained_mean + a.half_difference, rtol=1e-2)
+    assert_allclose(a.p50_under_fraction, a.explained_mean - a.half_difference, rtol=1e-2)
+    m_ratio, p_ratio = -0.2178 / a.m50_under_fraction, -4.0216 / a.p50_under_fraction
+    assert 1.05 < m_ratio < 1.1 and 0.99 < p_ratio < 1.02
+    assert f"(paper/explained {m_ratio:.3f} and {p_ratio:.3f})" in note
+    # Figs. 8 and 14 are cited once each, the +50 deg/s value of Fig. 14 (its mirror is not)
+    assert note.count("Fig. 8 (") == 1 and note.count("Fig. 14 (") == 1
+    assert "Fig. 14 (-2 at 50 deg/s" in note and "Fig. 14 (2 at -50" not in note
+    # c of the laser number alone: 0.001039 / (50 x 0.0001 % ... ) -> the own c of fig16 p50
+    assert "which excludes the explanation's c = 0.4006" in note
+    assert "pinned" not in note
+
+
+def test_fig09_note_cites_the_original_not_its_mirror(paper_study):
+    note = rc.notes_of(paper_study)["fig09.fog.scale"]
+    assert "while fig15.fog.scale.p50 implies 0.02" in note and "fig15.fog.scale.m50" not in note
+
+
+def test_comparison_csv_names_each_number_s_group(paper_study, tmp_path):
+    rc.write_results(paper_study, tmp_path / "comparison.csv")
+    frame = pd.read_csv(tmp_path / "comparison.csv").set_index("id")
+    assert frame.loc["fig14.mems.scale.p50", "group"] == "MEMS scale factor"
+    assert frame.loc["fig14.mems.scale.p50", "tie"] == "x5"
+    assert frame.loc["fig14.mems.scale.p50", "test"] == "consistent (weak)"
+    assert_allclose(frame.loc["fig14.mems.scale.p50", "resolution"], 0.25, rtol=1e-9)
+    assert frame.loc["fig11.mems.total.p50", "test"] == "miss"
+    assert frame.loc["fig12.fog.total.m50", "noise_level"] == "shown"
+    assert frame.loc["fig16.laser.scale.p50", "group_verdict"] == "hit"
+    assert frame.loc["claim.optical_bias_vs_noise", "status_explanation"] == "partly"
+    oc = pd.read_csv(tmp_path / "own_c.csv").set_index("id")
+    assert_allclose(oc.loc["fig05.mems.bias", ["own_c", "c_low", "c_high"]].to_numpy(float),
+                    [2.018 / 5, 2.0175 / 5, 2.0185 / 5], rtol=1e-9)
+    cv = pd.read_csv(tmp_path / "cross_validation.csv")
+    assert set(cv["c_range_of"]) == {"own c of the numbers fitted",
+                                     "c refitted without each number in turn"}
+    md = (tmp_path / "comparison.md").read_text()
+    assert rc.headline(paper_study) in md
+
+
+def test_fig11_note_cites_a_mirror_only_without_its_original(paper_study):
+    from dataclasses import replace
+    a = paper_study.fig11
+    only_mirror = replace(a, scale_ids=("fig14.mems.scale.m50",))
+    note = rc._fig11_note(only_mirror, "H4", paper_study.explanation.time_scale)
+    assert "Fig. 14 (2 at -50 deg/s" in note
+    both = replace(a, scale_ids=("fig14.mems.scale.m50", "fig14.mems.scale.p50"))
+    note = rc._fig11_note(both, "H4", paper_study.explanation.time_scale)
+    assert "Fig. 14 (2 at -50" not in note and note.count("Fig. 14 (") == 1

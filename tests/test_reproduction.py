@@ -185,6 +185,16 @@ def test_model_output_rows_and_text():
     assert_allclose(rows["fig03.mems.deviation_std"]["value"], 0.0035 * np.sqrt(1000) * 1.01,
                     rtol=0.1)
     assert rows["fig03.fog.deviation_std"]["unit"] == "deg/s"
+    # the mean roll output: the input 10 deg/s plus the mean deviation (output - input), the
+    # same on average as (11 + 0.2/g) x 1.01 deg/s
+    for g in ("mems", "fog", "laser"):
+        assert_allclose(rows[f"fig03.{g}.output_mean"]["value"],
+                        10.0 + rows[f"fig03.{g}.deviation_mean"]["value"], rtol=1e-12)
+        assert rows[f"fig03.{g}.output_mean"]["unit"] == "deg/s"
+    assert_allclose(rows["fig03.mems.output_mean"]["value"], (11 + 0.2 / G) * 1.01,
+                    atol=5 * 0.0035 * np.sqrt(1000) * 1.01 / np.sqrt(1000))
+    assert_allclose(res.output_dps["MEMS"].mean(), rows["fig03.mems.output_mean"]["value"],
+                    rtol=1e-12)
     text = show.what_we_see(res).data
     ratio = rows["fig03.fog.deviation_std"]["value"] / rows["fig03.mems.deviation_std"]["value"]
     assert f"FOG/MEMS = {ratio:.3g}" in text and "FOG is **more** noisy" in text
@@ -284,4 +294,35 @@ def test_surface_z_unit_carries_the_power_of_ten():
     # the published stars are drawn in that unit: fig16 +50 deg/s at -0.001039 deg -> -1.039
     zs = sorted(float(z) for coll in ax3.collections[1:] for z in coll._offsets3d[2])
     assert_allclose(zs, [-1.039, 1.039], rtol=1e-9)
+    matplotlib.pyplot.close(fig)
+
+
+def test_model_output_plot_draws_the_deviation_panel():
+    res = reproduction.run_figure(paper.figure_run("fig03", SimOptions(seed=3), duration_s=1.0))
+    fig = show.plot(res)
+    axes = fig.axes
+    assert len(axes) == 6                       # three gyros, output and deviation each
+    for k, g in enumerate(res.run.gyros):
+        out, dev = axes[2 * k], axes[2 * k + 1]
+        assert_allclose(out.lines[0].get_ydata(), res.output_dps[g], rtol=0, atol=0)
+        assert_allclose(out.lines[1].get_ydata(), res.input_dps, rtol=0, atol=0)
+        assert_allclose(dev.lines[0].get_ydata(), res.output_dps[g] - res.input_dps, rtol=0,
+                        atol=0)
+        assert dev.get_title(loc="left") == f"{g}: deviation from the input"
+    matplotlib.pyplot.close(fig)
+
+
+def test_breakdown_bands_are_mean_plus_minus_three_sigma():
+    # the noise band of the noise panel: closed form (0 for noise alone) +- 3 sigma at face
+    # value, sigma = 0.0035 sqrt(t) (1 + 0) for MEMS noise alone (no scale factor on)
+    run = paper.figure_run("fig05", SimOptions(seed=5), duration_s=1.0)
+    res = reproduction.run_figure(run, KNOWN)
+    fig = show.plot(res)
+    ax = fig.axes[list(res.runs).index("noise")]
+    band = next(c for c in ax.collections if "face value" in c.get_label())
+    verts = band.get_paths()[0].vertices
+    t = res.t_s
+    top = 3 * 0.0035 * np.sqrt(t[-1])
+    assert_allclose(verts[:, 1].max(), top, rtol=1e-6)
+    assert_allclose(verts[:, 1].min(), -top, rtol=1e-6)
     matplotlib.pyplot.close(fig)
