@@ -47,6 +47,11 @@ def test_judge_by_hand():
     # the same deviation with sigma 0.007: 0.02 < 0.00005 + 0.021 -> not a miss; resolution
     # (0.00005 + 0.021) / 1.02 = 2.06 % -> hit
     assert E.judge(1.02, 1.0, 0.00005, 0.007) == "hit"
+    # precise digits but noisy: 1 % off, inside 0.00005 + 3 x 0.02; resolution
+    # (0.00005 + 0.06) / 1 = 6 % > 5 % -> the noise makes it weak
+    assert E.judge(1.0, 1.01, 0.00005, 0.02) == "consistent (weak)"
+    # a noise-free number is not judged by a band: 2 % off, digits 0.00005 -> hit
+    assert E.judge(1.02, 1.0, 0.00005, 0.0, noisy=False) == "hit"
 
 
 @pytest.mark.parametrize("sign", [1, -1])
