@@ -181,6 +181,9 @@ def test_summary_line_counts_independent_predictions(paper_study):
         (17, 5, 2, 10)
     assert (n["hits"], n["hits_in_digits"]) == (6, 4)
     assert n["face"] == 0 and n["run"] == 20
+    # the three bias numbers fit c; 13 rows explained (hits and the noisy/duplicate ones)
+    assert (n["fitted"], n["numbers"], n["claims"]) == (3, 20, 6)
+    assert (n["holds"], n["partly"], n["does not hold"], n["not evaluated"]) == (3, 3, 0, 0)
     line = rc.summary_line(paper_study.rows, paper_study.claims, paper_study.explanation)
     assert "of the other 10 it hits 6 within 5 % and 4 inside their printed digits" in line
     assert f"c = {paper_study.explanation.time_scale:.4f}" in line
@@ -442,3 +445,16 @@ def test_fig11_note_cites_a_mirror_only_without_its_original(paper_study):
     both = replace(a, scale_ids=("fig14.mems.scale.m50", "fig14.mems.scale.p50"))
     note = rc._fig11_note(both, "H4", paper_study.explanation.time_scale)
     assert "Fig. 14 (2 at -50" not in note and note.count("Fig. 14 (") == 1
+
+
+def test_claim_note_digits_and_z_columns(paper_study):
+    # Fig. 3 in the fixture: FOG 0.27, MEMS 0.11, laser 1.8e-4 deg/s: 2.45 and 0.00164
+    note = rc.claim_note(paper_study.claims["claim.fig3_noise"])
+    assert "laser/MEMS = 0.00164, FOG/MEMS = 2.45 " in note
+    tf = rc.tests_frame(paper_study).set_index("id")
+    # z against the closed-form sigma: (0.0389 - 0.0390363) / 0.0168155 = -0.0081
+    assert_allclose(tf.loc["fig12.fog.total.m50", "z_closed_form"], -0.00811, atol=5e-5)
+    # for MEMS the closed form applies: both z are the same, (-4.0216 + 4.10834) / 0.00708
+    assert_allclose(tf.loc["fig11.mems.total.p50", "z_closed_form"],
+                    tf.loc["fig11.mems.total.p50", "z"], rtol=1e-12)
+    assert 12 < tf.loc["fig11.mems.total.p50", "z"] < 12.5

@@ -195,6 +195,10 @@ def test_model_output_rows_and_text():
                     atol=5 * 0.0035 * np.sqrt(1000) * 1.01 / np.sqrt(1000))
     assert_allclose(res.output_dps["MEMS"].mean(), rows["fig03.mems.output_mean"]["value"],
                     rtol=1e-12)
+    # the deviation std is the sample std (ddof = 1) of output - input
+    d = res.output_dps["MEMS"] - res.input_dps
+    assert_allclose(rows["fig03.mems.deviation_std"]["value"],
+                    np.sqrt(np.sum((d - d.mean()) ** 2) / (d.size - 1)), rtol=1e-9)
     text = show.what_we_see(res).data
     ratio = rows["fig03.fog.deviation_std"]["value"] / rows["fig03.mems.deviation_std"]["value"]
     assert f"FOG/MEMS = {ratio:.3g}" in text and "FOG is **more** noisy" in text
