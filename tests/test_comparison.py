@@ -455,3 +455,17 @@ def test_claims_do_not_flip_on_a_1e12_perturbation(f):
     for mr, want in ((1.5, "holds"), (3.0, "partly")):
         assert cmp.claim_verdicts({"three_axes.max_ratio": mr * f})["claim.three_axes"].status \
             == want
+
+
+def test_claims_read_their_figures_from_the_data():
+    assert [f.figure for f in cmp.claim_figures("claim.bias_orders")] == ["fig05", "fig06",
+                                                                         "fig07"]
+    assert [f.figure for f in cmp.claim_figures("claim.scale_one_order")] == ["fig12", "fig13"]
+    assert [f.figure for f in cmp.claim_figures("claim.fig3_noise")] == ["fig03"]
+    # claim.scale_one_order reads the +50 deg/s totals the paper quotes
+    v = {"fig12.fog.total.p50": -0.0411, "fig13.laser.total.p50": -0.001042,
+         "fig06.fog.bias": -1e-3, "fig07.laser.bias": -3.98e-6,
+         "fig06.fog.noise.sigma_closed_form": 1e-4, "fig07.laser.noise.sigma_closed_form": 1e-6}
+    got = cmp.claim_verdicts(v)["claim.scale_one_order"].numbers
+    assert_allclose([got["fog_orders"], got["laser_orders"]],
+                    [np.log10(0.0411 / 1e-3), np.log10(0.001042 / 3.98e-6)], rtol=1e-12)

@@ -12,6 +12,8 @@ The claims read their inputs by the names of gyro_attitude.results_contract.
 
 API
 ---
+claim_figures
+    The figures a claim rests on (its inputs are read from them, not typed).
 ClaimVerdict, claim_verdicts
     The verdict on each qualitative claim (rules: rules.ORDERS_TOL, COMPARABLE_ORDERS,
     THREE_AXES_HOLDS, THREE_AXES_PARTLY).
@@ -23,6 +25,7 @@ The names of gyro_attitude.rules and gyro_attitude.hypotheses
 
 from __future__ import annotations
 
+import re
 from dataclasses import dataclass, field
 from typing import Mapping, Sequence
 
@@ -39,7 +42,7 @@ from .rules import (COMPARABLE_ORDERS, ORDERS_TOL, THREE_AXES_HOLDS, THREE_AXES_
 from .sensors import Conventions, ErrorSources, get_gyro  # noqa: F401  (ErrorSources re-exported)
 
 __all__ = list(rules.__all__) + list(hypotheses.__all__) + [
-    "ClaimVerdict", "claim_verdicts", "TableRow", "build_table", "Conventions"]
+    "claim_figures", "ClaimVerdict", "claim_verdicts", "TableRow", "build_table", "Conventions"]
 
 
 @dataclass(frozen=True)
@@ -80,13 +83,28 @@ def _sigma(fig, g):
     return contract.sigma_name(paper.result_id(fig, g, "noise"))
 
 
-_BREAKDOWN = (("fig05", "MEMS"), ("fig06", "FOG"), ("fig07", "laser"))
-_SURFACE_P50 = {"FOG": paper.result_id("fig12", "FOG", "all", "rate", 50.0),
-                "laser": paper.result_id("fig13", "laser", "all", "rate", 50.0)}
-_OPTICAL = {"FOG": ("fig06", "FOG"), "laser": ("fig07", "laser")}
+def claim_figures(claim_id: str) -> list:
+    """The figures a claim rests on, from its row in data/published.csv ("fig05-07" ->
+    Figs. 5, 6 and 7), as paper.FigureSpec in file order."""
+    spec = paper.claims()[claim_id].figure
+    m = re.fullmatch(r"fig(\d+)(?:-(\d+))?", spec)
+    if m is None:
+        raise ValueError(f"published.csv: {claim_id}: figure must read 'figNN' or 'figNN-MM', "
+                         f"got {spec!r}")
+    lo = int(m.group(1))
+    hi = int(m.group(2)) if m.group(2) else lo
+    return [f for f in paper.figures().values() if lo <= f.number <= hi]
+
+
+# the claims' inputs, from the claims' figures (data/published.csv, data/figures.csv)
+_BREAKDOWN = tuple((f.figure, f.gyro) for f in claim_figures("claim.bias_orders"))
+_OPTICAL = {f.gyro: (f.figure, f.gyro) for f in claim_figures("claim.optical_bias_vs_noise")}
+# the total at the positive swept rate the paper quotes, for each surface of the claim
+_SURFACE_P50 = {f.gyro: next(p.id for p in paper.published_for_figure(f.figure) if p.x > 0)
+                for f in claim_figures("claim.scale_one_order")}
 THREE_AXES_MAX = contract.THREE_AXES_MAX_RATIO
-_FIG3 = {g: contract.model_output_name("fig03", g, "deviation_std")
-         for g in paper.figure("fig03").gyros}
+_FIG3 = {g: contract.model_output_name(f.figure, g, "deviation_std")
+         for f in claim_figures("claim.fig3_noise") for g in f.gyros}
 
 
 def claim_verdicts(values: Mapping[str, float]) -> dict[str, ClaimVerdict]:
