@@ -147,12 +147,10 @@ def _spec(name: str) -> GyroSpec:
 
 def model_deg(number: Number, conventions: Conventions = Conventions(),
               time_scale: float = 1.0) -> float:
-    """Exact noise-free roll error of a number's experiment read at time_scale x t_s, deg."""
-    s = number.sources
-    src = ErrorSources(bias=s.bias, accel=s.accel, noise=False, scale_factor=s.scale_factor)
-    return float(closed_form.exact_constant_error_deg(
-        _spec(number.gyro), number.rate_dps, number.accel_ms2, [time_scale * number.t_s], src,
-        conventions)[-1, 0])
+    """Exact noise-free roll error of a number's experiment read at time_scale x t_s, deg
+    (paper.noise_free_roll_deg)."""
+    return paper.noise_free_roll_deg(_spec(number.gyro), number.rate_dps, number.accel_ms2,
+                                     time_scale * number.t_s, number.sources, conventions)
 
 
 def model_noise_sigma_deg(number: Number, conventions: Conventions = Conventions(),

@@ -27,8 +27,9 @@ parse_printed, printed_interval
     A printed value ("-3.98·10^-6", "-10^-3", "2") as a float, and the interval its digits allow.
 FigureRun, figure_run
     The conditions of one notebook run, resolved against the paper's, with what differs.
-case_closed_form_deg, case_noise_sigma_deg, case_simulated_deg
-    One published number's experiment: exact noise-free value, noise std, one seeded simulation.
+noise_free_roll_deg, case_closed_form_deg, case_noise_sigma_deg, case_simulated_deg
+    One experiment's exact noise-free value; one published number's experiment: exact
+    noise-free value, noise std, one seeded simulation.
 """
 
 from __future__ import annotations
@@ -48,9 +49,10 @@ from .experiment import SimOptions, constant_profile, simulate
 from .sensors import GYRO_NAMES, Conventions, ErrorSources
 
 __all__ = ["SOURCE_TAGS", "FigureSpec", "figures", "figure", "Published", "published",
-           "published_for_figure", "Claim", "claims", "result_id", "figure_quantity", "parse_printed",
-           "printed_interval", "FigureRun", "figure_run", "case_closed_form_deg",
-           "case_noise_sigma_deg", "case_simulated_deg", "FIGURE_KINDS", "SWEEP_UNITS"]
+           "published_for_figure", "Claim", "claims", "result_id", "figure_quantity",
+           "parse_printed", "printed_interval", "FigureRun", "figure_run", "noise_free_roll_deg",
+           "case_closed_form_deg", "case_noise_sigma_deg", "case_simulated_deg", "FIGURE_KINDS",
+           "SWEEP_UNITS"]
 
 FIGURES_CSV = "figures.csv"
 PUBLISHED_CSV = "published.csv"
@@ -469,6 +471,20 @@ def figure_run(figure_name: str, options: SimOptions = SimOptions(),
 
 # --------------------------------------------------------------------------- one number
 
+def noise_free_roll_deg(gyro, rate_dps: float, accel_ms2: float, t_s: float,
+                        sources: ErrorSources, conventions: Conventions = Conventions()) -> float:
+    """Exact noise-free roll error of one constant-rate experiment read at t_s, deg.
+
+    The one closed-form evaluation behind every published number's noise-free value
+    (closed_form.exact_constant_error_deg with the noise switched off); case_closed_form_deg
+    and hypotheses.model_deg call it.
+    """
+    src = ErrorSources(bias=sources.bias, accel=sources.accel, noise=False,
+                       scale_factor=sources.scale_factor)
+    return float(closed_form.exact_constant_error_deg(gyro, rate_dps, accel_ms2, [t_s], src,
+                                                      conventions)[-1, 0])
+
+
 def case_closed_form_deg(id_: str, conventions: Conventions = Conventions(),
                          duration_s: float | None = None) -> float:
     """Exact noise-free roll error of a published number's experiment, deg.
@@ -480,11 +496,7 @@ def case_closed_form_deg(id_: str, conventions: Conventions = Conventions(),
     """
     c = _case(id_)
     t = c.t_s if duration_s is None else duration_s
-    src = c.sources
-    src = ErrorSources(bias=src.bias, accel=src.accel, noise=False,
-                       scale_factor=src.scale_factor)
-    return float(closed_form.exact_constant_error_deg(c.gyro, c.rate_dps, c.accel_ms2, [t], src,
-                                                      conventions)[-1, 0])
+    return noise_free_roll_deg(c.gyro, c.rate_dps, c.accel_ms2, t, c.sources, conventions)
 
 
 def case_noise_sigma_deg(id_: str, conventions: Conventions = Conventions(),
