@@ -469,3 +469,12 @@ def test_claims_read_their_figures_from_the_data():
     got = cmp.claim_verdicts(v)["claim.scale_one_order"].numbers
     assert_allclose([got["fog_orders"], got["laser_orders"]],
                     [np.log10(0.0411 / 1e-3), np.log10(0.001042 / 3.98e-6)], rtol=1e-12)
+
+
+def test_status_of_defaults_are_noise_free():
+    # without sigmas, a value 10 % off is not rescued by a noise band: "not reproduced"
+    assert cmp.status_of(1.0, 1.1) == "not reproduced"
+    assert cmp.status_of(1.0, 1.1, 1.1) == "not reproduced"
+    assert cmp.status_of(1.0, 1.1, 1.1, 1.1) == "not reproduced"
+    assert cmp.status_of(1.0, None) == cmp.NOT_RUN and cmp.status_of(1.0, float("nan")) == \
+        cmp.NOT_RUN

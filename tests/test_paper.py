@@ -89,6 +89,11 @@ def test_each_id_is_built_from_its_fields():
     (("fig11", "FOG", "all", "rate", 50.0), "fig11.fog.total.p50"),
     (("fig11", "FOG", "all", "rate", 12.5), "fig11.fog.total.p12.5"),
     (("fig17", "MEMS", "accel", "accel", 50.0), "fig17.mems.accel.a50"),
+    # swept values in [0, 1): the zero rate is "p0", fractions keep their digits
+    (("fig11", "FOG", "all", "rate", 0.0), "fig11.fog.total.p0"),
+    (("fig11", "FOG", "all", "rate", 0.5), "fig11.fog.total.p0.5"),
+    (("fig11", "FOG", "all", "rate", -0.25), "fig11.fog.total.m0.25"),
+    (("fig17", "MEMS", "accel", "accel", 0.5), "fig17.mems.accel.a0.5"),
 ])
 def test_result_id_by_hand(args, expected):
     assert paper.result_id(*args) == expected

@@ -330,3 +330,27 @@ def test_breakdown_bands_are_mean_plus_minus_three_sigma():
     assert_allclose(verts[:, 1].max(), top, rtol=1e-6)
     assert_allclose(verts[:, 1].min(), -top, rtol=1e-6)
     matplotlib.pyplot.close(fig)
+
+
+def test_surface_slice_band_and_far_star_label():
+    # Fig. 11 under the fitted explanation: the band is explained +- 3 sigma (sigma = the
+    # explanation's closed form); the -50 deg/s star, paper -0.2178 deg against about -0.1025
+    # explained, is labelled with its ratio; the +50 deg/s star (2 % off) is not
+    expl = comparison.explanation()
+    res = reproduction.run_figure(paper.figure_run("fig11", SimOptions(seed=11)), expl)
+    fig = show.plot(res)
+    ax = fig.axes[-1]
+    band = next(c for c in ax.collections if "explanation" in c.get_label())
+    y = band.get_paths()[0].vertices[:, 1]
+    s = res.explained_sigma_final_deg
+    assert_allclose(s, 0.0035 * np.sqrt(expl.time_scale * 10) * 1.01, rtol=1e-6)
+    assert_allclose([y.max(), y.min()], [np.max(res.explained_final_deg + 3 * s),
+                                         np.min(res.explained_final_deg - 3 * s)], rtol=1e-9)
+    texts = {t.get_text() for t in ax.texts}
+    j = int(np.argmin(np.abs(res.x + 50)))
+    r = -0.2178 / res.explained_final_deg[j]
+    assert 2.0 < r < 2.2
+    assert f"-0.2178 (paper/explained {r:.3g})" in texts and "-4.0216" in texts
+    # the legend sits below the axes (its star off every curve)
+    assert ax.get_legend().get_bbox_to_anchor().y0 < ax.get_window_extent().y0
+    matplotlib.pyplot.close(fig)
