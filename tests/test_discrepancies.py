@@ -395,6 +395,14 @@ def test_fig11_note_numbers_by_hand(paper_study):
     assert_allclose(a.half_difference, 1.9019, rtol=1e-12)
     assert_allclose(a.mean, -2.1197, rtol=1e-12)
     assert "scale-factor term of 1.902 deg at 50 deg/s" in note
+    # under H4 the term is 2.0029 at +-50 deg/s (the fig14 values), odd in the rate: the
+    # explained half difference is it, and the explained mean the rest, -2.0029 - 0.0817
+    n = paper_study.evaluation.explained
+    assert_allclose(a.explained_half_difference, (n["fig11.mems.total.m50"]
+                                                  - n["fig11.mems.total.p50"]) / 2, rtol=1e-12)
+    assert_allclose(a.explained_half_difference, -n["fig14.mems.scale.p50"], rtol=1e-3)
+    assert_allclose(a.explained_mean, n["fig05.mems.bias"] + n["fig05.mems.accel"], rtol=1e-2)
+    assert f"{a.explained_half_difference:.4g} under H4" in note
     # with that term, each total is about the explained mean +- the published half difference
     # (the cross terms (1 + dK/K) move them by under 1 %)
     assert_allclose(a.m50_under_fraction, a.explained_mean + a.half_difference, rtol=1e-2)
