@@ -580,8 +580,9 @@ def comparison_markdown(frame: pd.DataFrame, summary: str, expl: cmp.Explanation
         f"explained value is within {rel} (or inside its +-{k} sigma band when noise-dominated "
         f"under the explanation); `not reproduced` otherwise; `{cmp.NOT_RUN}` when the figure "
         "notebook's row is missing or off-paper.",
-        "- **summary counts** the predictions that are independent (so neither duplicates nor "
-        "noise-dominated), and how many of them the explanation hits by each check.",
+        "- **summary** (the headline above): the groups below, one verdict each, with the "
+        "precision of a hit and the ratio and sigma of a miss; the row-by-row counts of the "
+        "older summary (summary_line) count tied numbers as separate tests and are not used.",
         f"- **explanation chosen** by: {expl.criterion}. Here: {_choice_text(expl.choice)}.",
         "- **group** (the tests): under the explanation each number's noise-free value is the "
         "sum of its single-source terms; a number tests the largest term that was not fitted. "
