@@ -88,3 +88,11 @@ def test_results_round_trip_keeps_conditions(tmp_path):
     assert contract.paper_values(rep) == {"fig05.mems.bias": rep["fig05.mems.bias"].value}
     assert set(contract.claim_inputs(rep)) == {"fig05.mems.bias", "three_axes.max_ratio"}
     assert not list(tmp_path.glob("*.tmp.*"))
+
+
+def test_three_axes_history_and_gimbal_names():
+    assert contract.three_axes_history_name("FOG", 10.0, 4.0) == \
+        "three_axes.history.fog.10dps.ratio_4s"
+    assert contract.three_axes_gimbal_name("laser", 9.0, "max_rotation_error") == \
+        "three_axes.gimbal.laser.pitch9dps.max_rotation_error"
+    assert contract.three_axes_study_name("n_realisations") == "three_axes.n_realisations"

@@ -20,6 +20,7 @@ sigma_name, model_output_name, MODEL_OUTPUT_QUANTITIES, surface_name, SURFACE_QU
     A breakdown panel's closed-form noise sigma ("<id>.sigma_closed_form"); Fig. 3's
     per-gyro quantities ("fig03.mems.deviation_std"); a surface's summary quantities.
 THREE_AXES_PREFIX, rate_tag, three_axes_name, three_axes_max_ratio_name,
+three_axes_history_name, three_axes_gimbal_name,
 THREE_AXES_MAX_RATIO, CLAIM_ROTATION_SOURCE, CLAIM_ROTATION_RATE_DPS, is_claim_rotation_ratio
     The three-axes study's names, and the ones claim.three_axes reads.
 THREE_AXES_HOLDS, THREE_AXES_PARTLY
@@ -50,7 +51,8 @@ from .three_axes import PARTLY_RATIO as THREE_AXES_PARTLY
 __all__ = ["PAPER_CONDITIONS", "OFF_PAPER_PREFIX", "conditions_label", "RESULT_COLUMNS",
            "sigma_name", "model_output_name", "MODEL_OUTPUT_QUANTITIES", "surface_name",
            "SURFACE_QUANTITIES", "THREE_AXES_PREFIX",
-           "rate_tag", "three_axes_name", "three_axes_max_ratio_name", "THREE_AXES_MAX_RATIO",
+           "rate_tag", "three_axes_name", "three_axes_max_ratio_name",
+           "three_axes_history_name", "three_axes_gimbal_name", "three_axes_study_name", "THREE_AXES_MAX_RATIO",
            "CLAIM_ROTATION_SOURCE", "CLAIM_ROTATION_RATE_DPS", "is_claim_rotation_ratio",
            "THREE_AXES_HOLDS", "THREE_AXES_PARTLY", "NOISE_STATISTICS_PREFIX",
            "statistics_name", "FLOAT_FORMAT", "atomic_write_text", "write_table", "read_table",
@@ -133,6 +135,23 @@ def three_axes_max_ratio_name(variant: str | None = None,
                               prefix: str = THREE_AXES_PREFIX) -> str:
     """The study's headline "three_axes.max_ratio", or "three_axes.max_ratio_<variant>"."""
     return f"{prefix}.max_ratio" + (f"_{variant}" if variant else "")
+
+
+def three_axes_study_name(what: str, prefix: str = THREE_AXES_PREFIX) -> str:
+    """A study-wide three-axes quantity: "three_axes.n_realisations"."""
+    return f"{prefix}.{what}"
+
+
+def three_axes_history_name(gyro: str, rate_dps: float, t_s: float,
+                            prefix: str = THREE_AXES_PREFIX + ".history") -> str:
+    """The axes' ratio at one time: "three_axes.history.fog.10dps.ratio_4s"."""
+    return f"{prefix}.{gyro.lower()}.{rate_tag(rate_dps)}.ratio_{t_s:g}s"
+
+
+def three_axes_gimbal_name(gyro: str, pitch_rate_dps: float, what: str,
+                           prefix: str = THREE_AXES_PREFIX + ".gimbal") -> str:
+    """A gimbal-lock quantity: "three_axes.gimbal.fog.pitch10dps.max_rotation_error"."""
+    return f"{prefix}.{gyro.lower()}.pitch{rate_tag(pitch_rate_dps)}.{what}"
 
 
 THREE_AXES_MAX_RATIO = three_axes_max_ratio_name()

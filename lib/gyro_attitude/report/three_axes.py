@@ -35,8 +35,9 @@ from scipy import special
 
 from ..results_contract import THREE_AXES_HOLDS as HOLDS_RATIO
 from ..results_contract import THREE_AXES_PARTLY as PARTLY_RATIO
-from ..results_contract import (THREE_AXES_PREFIX, rate_tag, three_axes_max_ratio_name,
-                                three_axes_name)
+from ..results_contract import (THREE_AXES_PREFIX, rate_tag, three_axes_gimbal_name,
+                                three_axes_history_name, three_axes_max_ratio_name,
+                                three_axes_name, three_axes_study_name)
 from ..three_axes import (AXIS_NAMES, ROTATION_RTOL, AxisComparison, AxisHistories,
                           GimbalStudy, max_ratio)
 from .statistics import conditions_text
@@ -110,7 +111,7 @@ def axes_rows(comparisons: Mapping[str, AxisComparison], prefix: str = PREFIX,
             rows.append(dict(quantity=three_axes_max_ratio_name(rate_tag(r), prefix),
                              value=max_ratio(comparisons, "all", r)[0], unit="1"))
     if n_real is not None:
-        rows.append(dict(quantity=f"{prefix}.n_realisations", value=n_real,
+        rows.append(dict(quantity=three_axes_study_name("n_realisations", prefix), value=n_real,
                          unit="realisations"))
     return rows
 
@@ -121,9 +122,9 @@ def history_rows(histories: Mapping[str, AxisHistories],
     """ratio_at each time, per gyro g: quantity "<prefix>.<g>.<R>.ratio_<t>s"."""
     rows: list[dict] = []
     for name, h in histories.items():
-        p = f"{prefix}.{name.lower()}.{rate_tag(h.rate_dps)}"
         for t in times_s:
-            rows.append(dict(quantity=f"{p}.ratio_{t:g}s", value=h.ratio_at(t), unit="1"))
+            rows.append(dict(quantity=three_axes_history_name(name, h.rate_dps, t, prefix),
+                             value=h.ratio_at(t), unit="1"))
     return rows
 
 
@@ -172,19 +173,21 @@ def gimbal_rows(studies: Mapping[str, GimbalStudy],
     for name, st in studies.items():
         for i in range(len(st.rates_dps)):
             s = gimbal_summary(st, i)
-            p = f"{prefix}.{name.lower()}.pitch{rate_tag(s.rate_dps)}"
-            rows += [dict(quantity=f"{p}.max_abs_{an}_error", value=float(s.max_abs_error[a]),
+
+            def q(what):
+                return three_axes_gimbal_name(name, s.rate_dps, what, prefix)
+            rows += [dict(quantity=q(f"max_abs_{an}_error"), value=float(s.max_abs_error[a]),
                           unit="deg") for a, an in enumerate(AXIS_NAMES)]
-            rows += [dict(quantity=f"{p}.max_step_{an}_error",
+            rows += [dict(quantity=q(f"max_step_{an}_error"),
                           value=float(s.max_step_error[a]), unit="deg")
                      for a, an in enumerate(AXIS_NAMES)]
-            rows += [dict(quantity=f"{p}.max_rotation_error", value=s.max_rotation_error,
+            rows += [dict(quantity=q("max_rotation_error"), value=s.max_rotation_error,
                           unit="deg"),
-                     dict(quantity=f"{p}.final_rotation_error", value=s.final_rotation_error,
+                     dict(quantity=q("final_rotation_error"), value=s.final_rotation_error,
                           unit="deg"),
-                     dict(quantity=f"{p}.max_step_rotation_error",
+                     dict(quantity=q("max_step_rotation_error"),
                           value=s.max_step_rotation_error, unit="deg"),
-                     dict(quantity=f"{p}.clean_final_pitch", value=s.clean_final_pitch,
+                     dict(quantity=q("clean_final_pitch"), value=s.clean_final_pitch,
                           unit="deg")]
     return rows
 
