@@ -20,8 +20,7 @@ sigma_name, model_output_name, MODEL_OUTPUT_QUANTITIES, surface_name, SURFACE_QU
     A breakdown panel's closed-form noise sigma ("<id>.sigma_closed_form"); Fig. 3's
     per-gyro quantities ("fig03.mems.deviation_std"); a surface's summary quantities.
 THREE_AXES_PREFIX, rate_tag, three_axes_name, three_axes_max_ratio_name,
-three_axes_history_name, three_axes_gimbal_name,
-THREE_AXES_MAX_RATIO, CLAIM_ROTATION_SOURCE, CLAIM_ROTATION_RATE_DPS, is_claim_rotation_ratio
+three_axes_history_name, three_axes_gimbal_name, three_axes_study_name, THREE_AXES_MAX_RATIO, CLAIM_ROTATION_SOURCE, CLAIM_ROTATION_RATE_DPS, is_claim_rotation_ratio
     The three-axes study's names, and the ones claim.three_axes reads.
 THREE_AXES_HOLDS, THREE_AXES_PARTLY
     The grades of claim.three_axes (holds <= 1.5, partly <= 3), defined in
@@ -50,9 +49,9 @@ from .three_axes import PARTLY_RATIO as THREE_AXES_PARTLY
 
 __all__ = ["PAPER_CONDITIONS", "OFF_PAPER_PREFIX", "conditions_label", "RESULT_COLUMNS",
            "sigma_name", "model_output_name", "MODEL_OUTPUT_QUANTITIES", "surface_name",
-           "SURFACE_QUANTITIES", "THREE_AXES_PREFIX",
-           "rate_tag", "three_axes_name", "three_axes_max_ratio_name",
-           "three_axes_history_name", "three_axes_gimbal_name", "three_axes_study_name", "THREE_AXES_MAX_RATIO",
+           "SURFACE_QUANTITIES", "THREE_AXES_PREFIX", "rate_tag", "three_axes_name",
+           "three_axes_max_ratio_name", "three_axes_history_name", "three_axes_gimbal_name",
+           "three_axes_study_name", "THREE_AXES_MAX_RATIO",
            "CLAIM_ROTATION_SOURCE", "CLAIM_ROTATION_RATE_DPS", "is_claim_rotation_ratio",
            "THREE_AXES_HOLDS", "THREE_AXES_PARTLY", "NOISE_STATISTICS_PREFIX",
            "statistics_name", "FLOAT_FORMAT", "atomic_write_text", "write_table", "read_table",
