@@ -20,7 +20,8 @@ sigma_name, model_output_name, MODEL_OUTPUT_QUANTITIES, surface_name, SURFACE_QU
     A breakdown panel's closed-form noise sigma ("<id>.sigma_closed_form"); Fig. 3's
     per-gyro quantities ("fig03.mems.deviation_std"); a surface's summary quantities.
 THREE_AXES_PREFIX, rate_tag, three_axes_name, three_axes_max_ratio_name,
-three_axes_history_name, three_axes_gimbal_name, three_axes_study_name, THREE_AXES_MAX_RATIO, CLAIM_ROTATION_SOURCE, CLAIM_ROTATION_RATE_DPS, is_claim_rotation_ratio
+three_axes_history_name, three_axes_gimbal_name, three_axes_study_name, THREE_AXES_MAX_RATIO,
+CLAIM_ROTATION_SOURCE, CLAIM_ROTATION_RATE_DPS, is_claim_rotation_ratio
     The three-axes study's names, and the ones claim.three_axes reads.
 THREE_AXES_HOLDS, THREE_AXES_PARTLY
     The grades of claim.three_axes (holds <= 1.5, partly <= 3), defined in
