@@ -327,7 +327,8 @@ def run_text(run: FigureRun) -> Markdown:
         lines.append("These are the paper's conditions with the library's defaults: the results "
                      "below are written under the paper's ids and enter the comparison table.")
     else:
-        lines.append("**Off the paper's conditions** (" + conditions_label(run)[len(contract.OFF_PAPER_PREFIX):] + "): the "
+        what = conditions_label(run)[len(contract.OFF_PAPER_PREFIX):]
+        lines.append(f"**Off the paper's conditions** ({what}): the "
                      "results are marked `off-paper` in the results file, the published values "
                      "are not drawn, and the comparison table does not use them.")
     return Markdown("\n\n".join(lines))
