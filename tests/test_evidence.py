@@ -2,6 +2,7 @@
 the claims in three set-ups, and the headline built on them, against hand-computed values."""
 
 import math
+from dataclasses import dataclass
 
 import numpy as np
 import pytest
@@ -244,3 +245,38 @@ def test_claim_values_in_three_setups(ev, t):
     assert v["paper's numbers"]["fig03.fog.deviation_std"] == 0.3     # kept
     # claim.optical_bias_vs_noise under the explanation: log10(sigma / |bias|)
     # = log10(0.016816 / 0.0010215) = 1.22 orders: "partly" (FOG beyond 1, laser within)
+
+
+@pytest.mark.parametrize("f", [1 + PERTURB, 1 - PERTURB])
+def test_noise_level_source_does_not_flip_at_one(f):
+    # residuals whose 95 % bound is exactly 1 closed-form sigma: z^2 + z^2 = chi2_0.05(2)
+    z = math.sqrt(chi2.ppf(0.05, 2) / 2)
+    nums = {k: cmp.Number(k, "G", "all", r, 0, 10, 1.0 + z * f, 0.9, 1.2)
+            for k, r in (("a", 50), ("b", -50))}
+    base = {k: cmp.Number(k, "G", "all", r, 0, 10, 1.0 + z, 0.9, 1.2) for k, r in
+            (("a", 50), ("b", -50))}
+    one = {"a": 1.0, "b": 1.0}
+    got = E.noise_levels(nums, one, one)["G"]
+    assert got.source == E.noise_levels(base, one, one)["G"].source == "N sqrt(t)"
+    assert_allclose(got.shown_factor, 1.0, rtol=1e-11)
+
+
+@pytest.mark.parametrize("f", [1 + PERTURB, 1 - PERTURB])
+def test_distinguish_does_not_flip_at_its_threshold(f):
+    # two hypotheses whose kept log errors differ by exactly max / sqrt(2 n), n = 2
+    @dataclass(frozen=True)
+    class L:
+        ids: tuple
+        log_error: dict
+        within: dict
+    b = 1.0
+    a = 2.0 * b          # RMS over n = 2 kept numbers: gap a - b = 1 = max / sqrt(2 n) = 2 / 2
+    ch = cmp.Choice("B", ("B", "A"), ("A", "B"), "leave-one-out error", {"A": 1, "B": 1},
+                    {"A": 1, "B": 1}, {"A": 2.0, "B": 1.0})
+    mk = lambda e: L(("x", "y"), {"x": e, "y": e}, {"x": True, "y": True})  # noqa: E731
+    base = cmp.distinguish(ch, {"A": mk(a), "B": mk(b)})
+    nudged = cmp.distinguish(ch, {"A": mk(a * f), "B": mk(b)})
+    assert base.distinguished is nudged.distinguished is False
+    assert base.decided_by == "indistinguishable"
+    # clearly apart: distinguished
+    assert cmp.distinguish(ch, {"A": mk(3.0), "B": mk(b)}).distinguished is True
