@@ -466,3 +466,40 @@ def test_claim_note_digits_and_z_columns(paper_study):
     assert_allclose(tf.loc["fig11.mems.total.p50", "z_closed_form"],
                     tf.loc["fig11.mems.total.p50", "z"], rtol=1e-12)
     assert 12 < tf.loc["fig11.mems.total.p50", "z"] < 12.5
+
+
+def test_c_agreement_sentence_and_ratio_columns(paper_study):
+    text = rc._c_agreement_text(paper_study)
+    # precise own c of the numbers not missed: fig16 0.001039 / 0.0026 = 0.39962 ... fig07
+    # 3.98e-6 / 9.8e-6 = 0.40612: a 1.6 % spread, intervals without a common value
+    assert text.startswith("the precise own c of the numbers the explanation does not miss")
+    assert "run from 0.3996 to 0.4061 (a 1.6% spread)" in text
+    assert "their digit intervals do not share a value" in text
+    assert "the scale factor numbers alone share 0.3996 to 0.3998" in text
+    frame = rc.frame_of(paper_study).set_index("id")
+    # published / reproduced with the face-value closed form as "reproduced"
+    rep = cmp.model_deg(cmp.paper_numbers()["fig05.mems.bias"], Conventions())
+    assert_allclose(frame.loc["fig05.mems.bias", "ratio"], -2.018 / rep, rtol=1e-12)
+    assert_allclose(frame.loc["fig05.mems.bias", "ratio"], 0.1849, rtol=1e-3)
+    nf = rc.noise_frame(paper_study).set_index("id")
+    assert_allclose(nf.loc["fig12.fog.total.m50", "deviation"],
+                    0.0389 - nf.loc["fig12.fog.total.m50", "noise_free"], rtol=1e-12)
+
+
+def test_consensus_ties_go_to_the_tighter_set():
+    from gyro_attitude.hypotheses import _consensus
+    # two sets of two within 5 %: {a, b} 4 % apart, {c, d} 3.3 % apart: the tighter wins
+    own = {"a": 1.0, "b": 1.04, "c": 1.2, "d": 1.24}
+    assert set(_consensus(own)) == {"c", "d"}
+
+
+def test_plot_offsets_are_centred(paper_study):
+    fig = rc.plot_comparison(paper_study)
+    ax = fig.axes[0]
+    ys = np.array([line.get_ydata() for line in ax.lines if line.get_marker() not in ("x", "None")
+                   and len(line.get_ydata()) == 20])
+    rows = np.arange(20)[::-1]
+    # each row's markers sit symmetrically about the row: mean offset 0, spacing 0.12
+    assert_allclose(ys.mean(axis=0), rows, atol=1e-12)
+    assert_allclose(np.diff(ys[:, 0]), 0.12, rtol=1e-12)
+    matplotlib.pyplot.close(fig)

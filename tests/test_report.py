@@ -95,3 +95,10 @@ def test_update_marked_block(tmp_path):
     assert results.update_marked_block(p, "s", "new line") is False
     with pytest.raises(ValueError, match="no <!-- t:start -->"):
         results.update_marked_block(p, "t", "z")
+
+
+def test_update_marked_block_at_the_start_of_a_file(tmp_path):
+    p = tmp_path / "r.md"
+    p.write_text("<!-- s:start -->\nold\n<!-- s:end -->\n")
+    assert results.update_marked_block(p, "s", "new") is True
+    assert p.read_text() == "<!-- s:start -->\nnew\n<!-- s:end -->\n"

@@ -354,3 +354,12 @@ def test_surface_slice_band_and_far_star_label():
     # the legend sits below the axes (its star off every curve)
     assert ax.get_legend().get_bbox_to_anchor().y0 < ax.get_window_extent().y0
     matplotlib.pyplot.close(fig)
+
+
+def test_noise_free_surface_draws_no_band():
+    res = reproduction.run_figure(paper.figure_run("fig16"), KNOWN)
+    fig = show.plot(res)
+    ax = fig.axes[-1]
+    assert not [c for c in ax.collections if "sigma" in c.get_label()]
+    assert not any("sigma" in t.get_text() for t in ax.get_legend().get_texts())
+    matplotlib.pyplot.close(fig)
