@@ -144,6 +144,12 @@ def test_implied_parameters_by_hand():
     # FOG scale: 0.0824 / (10 x 4) = 0.206 % against 0.02 %
     assert_allclose(imp["fig09.fog.scale"].implied, 0.0824 / 40 * 100, rtol=1e-12)
     assert "fig11.mems.total.m50" not in imp
+    # with half of each datasheet maximum realised, each implied maximum doubles
+    half = cmp.Hypothesis("half", "", H4.conventions.replace(
+        bias_fraction=0.5, scale_factor_fraction=0.5, accel_sensitivity_fraction=0.5))
+    imp2 = dis.implied_parameters(cmp.Explanation(half, 0.4, "", cmp.explanation().choice))
+    for i in ("fig05.mems.accel", "fig05.mems.bias", "fig09.fog.scale"):
+        assert_allclose(imp2[i].implied, 2 * imp[i].implied, rtol=1e-12)
 
 
 def test_face_ratios_by_hand():

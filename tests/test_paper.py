@@ -181,6 +181,9 @@ def test_figure_run_records_what_differs():
     assert run.differences == {"duration_s": 0.2, "fs_hz": 200.0, "span": "range"}
     run = paper.figure_run("fig11", sweep_values=[-50.0, 50.0])
     assert list(run.differences) == ["sweep_values"]
+    assert paper.figure_run("fig11", sweep_values=[50.0]).sweep_values.tolist() == [50.0]
+    with pytest.raises(ValueError, match="sweep_values"):
+        paper.figure_run("fig11", sweep_values=[])
     run = paper.figure_run("fig03", gyros="MEMS")
     assert run.differences == {"gyros": ("MEMS",)}
 

@@ -363,3 +363,22 @@ def test_noise_free_surface_draws_no_band():
     assert not [c for c in ax.collections if "sigma" in c.get_label()]
     assert not any("sigma" in t.get_text() for t in ax.get_legend().get_texts())
     matplotlib.pyplot.close(fig)
+
+
+def test_surface_rows_only_for_the_published_points_swept():
+    # swept 0 and 50 deg/s only: the +50 deg/s row is written, the -50 deg/s one is not
+    run = paper.figure_run("fig14", SimOptions(conventions=ROLL_ONLY), duration_s=1.0,
+                           sweep_values=[0.0, 50.0])
+    rows = _rows(reproduction.run_figure(run, KNOWN))
+    assert "fig14.mems.scale.p50" in rows and "fig14.mems.scale.m50" not in rows
+    assert_allclose(rows["fig14.mems.scale.p50"]["value"], -0.5, rtol=1e-9)
+
+
+def test_plot_title_marks_off_paper_runs_only():
+    on = show.plot(reproduction.run_figure(paper.figure_run("fig16"), KNOWN))
+    off = show.plot(reproduction.run_figure(paper.figure_run("fig16", duration_s=1.0), KNOWN))
+    assert "[off-paper conditions]" not in on._suptitle.get_text()
+    assert on._suptitle.get_text().startswith("Paper Fig. 16: Gyro laser")
+    assert off._suptitle.get_text().endswith("1 s  [off-paper conditions]")
+    matplotlib.pyplot.close(on)
+    matplotlib.pyplot.close(off)
