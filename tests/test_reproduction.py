@@ -382,3 +382,15 @@ def test_plot_title_marks_off_paper_runs_only():
     assert off._suptitle.get_text().endswith("1 s  [off-paper conditions]")
     matplotlib.pyplot.close(on)
     matplotlib.pyplot.close(off)
+
+
+def test_breakdown_closed_form_is_the_roll_channel():
+    # Fig. 8's scale-factor panel at face value over 1 s: roll error -omega dK/K t = -10 deg/s
+    # x 1 % x 1 s = -0.1 deg (the pitch and yaw gyros see no rate: no error there)
+    res = reproduction.run_figure(paper.figure_run("fig08", SimOptions(seed=8), duration_s=1.0),
+                                  KNOWN)
+    assert_allclose(res.closed_form_deg["scale_factor"][-1], -0.1, rtol=1e-9)
+    # the accel panel: -S a t = -0.02 (deg/s)/g x 10/g x 1 s = -0.0204 deg to first order
+    assert_allclose(res.closed_form_deg["accel"][-1], -0.02 * 10 / G, rtol=1e-3)
+    text = show.what_we_see(res).data
+    assert f"closed form {res.closed_form_deg['scale_factor'][-1]:.4g} deg" in text
