@@ -305,7 +305,9 @@ def test_plot_and_frames(paper_study):
     fig = rc.plot_comparison(paper_study)
     ax, cx, bx = fig.axes[:3]
     assert len(ax.get_yticklabels()) == 20
-    assert any("(dup)" in t.get_text() for t in ax.get_yticklabels())
+    tags = {t.get_text() for t in ax.get_yticklabels()}
+    assert {"fig05.mems.bias (fit)", "fig16.laser.scale.p50 (hit)", "fig08.mems.scale (weak)",
+            "fig09.fog.scale (miss)", "fig12.fog.total.m50 (hit)"} <= tags
     assert len(bx.get_yticklabels()) == 3 * len(paper_study.explanation.choice.tied)
     assert any("refitted c range" in t.get_text() for t in bx.get_yticklabels())
     assert not any("spread of the own c" in t.get_text() for t in bx.get_yticklabels())

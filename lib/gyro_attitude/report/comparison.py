@@ -749,13 +749,10 @@ def plot_comparison(st: dis.Study):
     """
     evs, cv, expl = st.evaluations, st.cross_validation, st.explanation
     ids = list(evs[0].numbers)
-    ev_ex = next(e for e in evs if e.hypothesis.name == expl.hypothesis.name)
-    tag = {"fitted": "fit", "duplicate": "dup", "noise-dominated": "noise"}
-    labels = []
-    for i in ids:
-        t = tag.get(ev_ex.role[i]) if ev_ex.role[i] == "fitted" else \
-            tag.get(ev_ex.evidence[i].kind)
-        labels.append(f"{i} ({t})" if t else i)
+    # tags: each number's test under the explanation (evidence.Tests)
+    tag = {"fitted": "fit", "hit": "hit", "consistent (weak)": "weak", "miss": "miss"}
+    labels = [f"{i} ({tag[st.tests.numbers[i].verdict]})" if st.tests is not None else i
+              for i in ids]
     fig, (ax, cx, bx) = plt.subplots(1, 3, figsize=(15, 0.3 * len(ids) + 1.8),
                                      gridspec_kw=dict(width_ratios=(1.6, 1.2, 1)))
     y = np.arange(len(ids))[::-1]
@@ -775,7 +772,8 @@ def plot_comparison(st: dis.Study):
     ax.set_yticks(y)
     ax.set_yticklabels(labels, fontsize=7)
     ax.set_xlabel("published / explained (|ratio|; x = opposite sign)")
-    ax.set_title("each number under each hypothesis (tags: under the explanation)", loc="left")
+    ax.set_title("each number under each hypothesis (tags: its test under the explanation)",
+                 loc="left")
     ax.legend(loc="lower left", fontsize=7)
 
     # own c, number by number, with the interval the digits allow
