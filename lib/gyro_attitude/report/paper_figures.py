@@ -345,7 +345,7 @@ def _tests(expl):
 def _compare_line(p, reproduced: float, explained: float, sigma: float, expl,
                   explained_sigma: float = 0.0) -> str:
     lo, hi = p.interval
-    inside = lo <= explained <= hi
+    inside = comparison.in_digits(explained, p.interval)    # the table's rule, with its tolerance
     ratio = p.value / explained if explained else float("inf")
     s = (f"- `{p.id}`: reproduced **{reproduced:.4g} deg** at face value, paper {p.printed} deg "
          f"(paper / reproduced = {p.value / reproduced:.3g}); under {expl.hypothesis.name} "
