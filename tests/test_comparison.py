@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 from numpy.testing import assert_allclose
 
-from gyro_attitude import closed_form
+from gyro_attitude import closed_form, paper
 from gyro_attitude import comparison as cmp
 from gyro_attitude.sensors import Conventions, ErrorSources
 
@@ -281,10 +281,19 @@ def test_explanation_is_chosen_by_the_criterion_and_draws_its_closed_form():
     e = cmp.explanation()
     assert e is cmp.explanation()                     # cached
     ch = e.choice
-    # H3 and H4 tie on hits with one free factor each; leave-one-out decides
+    # H3 and H4 tie on hits with one free factor each; leave-one-out ranks them, but only
+    # through the numbers neither predicts: without those they are indistinguishable
     assert set(ch.tied) == {H3.name, H4.name}
-    assert ch.decided_by == "leave-one-out error"
+    assert ch.decided_by == "indistinguishable" and not ch.distinguished
     assert ch.winner == min(ch.loo_error, key=ch.loo_error.get) == e.hypothesis.name
+    assert set(ch.unexplained) == {"fig05.mems.accel", "fig09.fog.scale",
+                                   "fig11.mems.total.m50", "fig17.mems.accel.a50"}
+    loo4 = cmp.leave_one_out(cmp.evaluate_hypothesis(H4))
+    kept = [i for i in loo4.ids if i not in ch.unexplained]
+    assert_allclose(ch.explained_loo_error[H4.name],
+                    np.sqrt(np.mean([loo4.log_error[i] ** 2 for i in kept])), rtol=1e-12)
+    gap = abs(ch.explained_loo_error[H3.name] - ch.explained_loo_error[H4.name])
+    assert gap <= max(ch.explained_loo_error.values()) / np.sqrt(2 * len(kept))
     assert e.criterion == cmp.CHOICE_CRITERION
     ev = cmp.evaluate_hypothesis(e.hypothesis)
     assert e.time_scale == ev.time_scale
@@ -411,3 +420,61 @@ def test_claim_verdicts_with_missing_inputs_are_not_evaluated():
     assert v["claim.three_axes"].status == "does not hold"
     assert "rotation_ratio" not in v["claim.three_axes"].numbers
     assert v["claim.noise_orders"].status == "not evaluated"
+
+
+# --------------------------------------------------------------------------- no flips at 1e-12
+
+@pytest.mark.parametrize("f", [1 + 1e-12, 1 - 1e-12])
+def test_rules_do_not_flip_on_a_1e12_perturbation_at_their_thresholds(f):
+    # each input sits exactly on its threshold, then is nudged by 1e-12 relative
+    assert cmp.within_rel_tol(1.05 * f, 1.0) == cmp.within_rel_tol(1.05, 1.0) is True
+    assert cmp.in_digits(-0.45 * f, (-0.45, -0.35)) == cmp.in_digits(-0.45, (-0.45, -0.35))
+    assert cmp.in_digits(-0.35 * f, (-0.45, -0.35)) is True
+    assert cmp.is_noise_dominated(0.3 * f, 0.1) == cmp.is_noise_dominated(0.3, 0.1) is False
+    assert cmp.is_noise_dominated(0.0, 0.0) is False and cmp.is_noise_dominated(1e-300, 0.0) \
+        is False
+    # mirror: model sum exactly half the digits
+    assert cmp.is_mirror_duplicate(1.0 + 0.05 * f, -1.0, -1.0, (0.95, 1.05)) == \
+        cmp.is_mirror_duplicate(1.05, -1.0, -1.0, (0.95, 1.05)) is True
+    assert cmp.is_noise_duplicate(1.0, 1.0 + 0.35 * f, 1.0, 1.0, 0.1, (0.9, 1.1)) == \
+        cmp.is_noise_duplicate(1.0, 1.35, 1.0, 1.0, 0.1, (0.9, 1.1)) is True
+    # status: reproduced at exactly 5 %, explained at exactly 3 sigma
+    assert cmp.status_of(1.0, 1.05 * f) == "reproduced"
+    assert cmp.status_of(1.0, 9.0, 1.0 + 0.3 * f, None, 0.0, 0.5) == "explained"
+
+
+@pytest.mark.parametrize("f", [1 + 1e-12, 1 - 1e-12])
+def test_claims_do_not_flip_on_a_1e12_perturbation(f):
+    # claim.bias_orders: ratios of exactly 10^3.5 and 10^2.5 sit on the +-0.5 edges
+    names = {g: paper.result_id(fig, g, "bias") for fig, g in
+             (("fig05", "MEMS"), ("fig06", "FOG"), ("fig07", "laser"))}
+    base = {names["MEMS"]: 10 ** 3.5, names["FOG"]: 1.0, names["laser"]: 10 ** -2.5}
+    nudged = dict(base, **{names["MEMS"]: 10 ** 3.5 * f})
+    assert cmp.claim_verdicts(nudged)["claim.bias_orders"].status == \
+        cmp.claim_verdicts(base)["claim.bias_orders"].status == "holds"
+    for mr, want in ((1.5, "holds"), (3.0, "partly")):
+        assert cmp.claim_verdicts({"three_axes.max_ratio": mr * f})["claim.three_axes"].status \
+            == want
+
+
+def test_claims_read_their_figures_from_the_data():
+    assert [f.figure for f in cmp.claim_figures("claim.bias_orders")] == ["fig05", "fig06",
+                                                                         "fig07"]
+    assert [f.figure for f in cmp.claim_figures("claim.scale_one_order")] == ["fig12", "fig13"]
+    assert [f.figure for f in cmp.claim_figures("claim.fig3_noise")] == ["fig03"]
+    # claim.scale_one_order reads the +50 deg/s totals the paper quotes
+    v = {"fig12.fog.total.p50": -0.0411, "fig13.laser.total.p50": -0.001042,
+         "fig06.fog.bias": -1e-3, "fig07.laser.bias": -3.98e-6,
+         "fig06.fog.noise.sigma_closed_form": 1e-4, "fig07.laser.noise.sigma_closed_form": 1e-6}
+    got = cmp.claim_verdicts(v)["claim.scale_one_order"].numbers
+    assert_allclose([got["fog_orders"], got["laser_orders"]],
+                    [np.log10(0.0411 / 1e-3), np.log10(0.001042 / 3.98e-6)], rtol=1e-12)
+
+
+def test_status_of_defaults_are_noise_free():
+    # without sigmas, a value 10 % off is not rescued by a noise band: "not reproduced"
+    assert cmp.status_of(1.0, 1.1) == "not reproduced"
+    assert cmp.status_of(1.0, 1.1, 1.1) == "not reproduced"
+    assert cmp.status_of(1.0, 1.1, 1.1, 1.1) == "not reproduced"
+    assert cmp.status_of(1.0, None) == cmp.NOT_RUN and cmp.status_of(1.0, float("nan")) == \
+        cmp.NOT_RUN

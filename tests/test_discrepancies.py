@@ -144,6 +144,12 @@ def test_implied_parameters_by_hand():
     # FOG scale: 0.0824 / (10 x 4) = 0.206 % against 0.02 %
     assert_allclose(imp["fig09.fog.scale"].implied, 0.0824 / 40 * 100, rtol=1e-12)
     assert "fig11.mems.total.m50" not in imp
+    # with half of each datasheet maximum realised, each implied maximum doubles
+    half = cmp.Hypothesis("half", "", H4.conventions.replace(
+        bias_fraction=0.5, scale_factor_fraction=0.5, accel_sensitivity_fraction=0.5))
+    imp2 = dis.implied_parameters(cmp.Explanation(half, 0.4, "", cmp.explanation().choice))
+    for i in ("fig05.mems.accel", "fig05.mems.bias", "fig09.fog.scale"):
+        assert_allclose(imp2[i].implied, 2 * imp[i].implied, rtol=1e-12)
 
 
 def test_face_ratios_by_hand():
@@ -181,6 +187,9 @@ def test_summary_line_counts_independent_predictions(paper_study):
         (17, 5, 2, 10)
     assert (n["hits"], n["hits_in_digits"]) == (6, 4)
     assert n["face"] == 0 and n["run"] == 20
+    # the three bias numbers fit c; 13 rows explained (hits and the noisy/duplicate ones)
+    assert (n["fitted"], n["numbers"], n["claims"]) == (3, 20, 6)
+    assert (n["holds"], n["partly"], n["does not hold"], n["not evaluated"]) == (3, 3, 0, 0)
     line = rc.summary_line(paper_study.rows, paper_study.claims, paper_study.explanation)
     assert "of the other 10 it hits 6 within 5 % and 4 inside their printed digits" in line
     assert f"c = {paper_study.explanation.time_scale:.4f}" in line
@@ -191,7 +200,9 @@ def test_summary_line_counts_independent_predictions(paper_study):
 def test_notes_say_what_each_row_is(paper_study):
     notes = rc.notes_of(paper_study)
     assert notes["fig12.fog.total.m50"].count("noise-dominated") == 1
-    assert "not counted as a prediction" in notes["fig12.fog.total.p50"]
+    # noise-dominated at N sqrt(t), but the FOG pair shows far less noise: a test after all
+    assert "so it counts as a test" in notes["fig12.fog.total.p50"]
+    assert "test: hit (FOG scale factor" in notes["fig12.fog.total.p50"]
     assert "duplicate of fig16.laser.scale.p50 (within noise)" in notes["fig13.laser.total.p50"]
     assert "duplicate of fig14.mems.scale.p50 (mirror)" in notes["fig14.mems.scale.m50"]
     assert notes["fig05.mems.bias"].startswith("face value is")
@@ -243,8 +254,11 @@ def test_conclusion_is_computed_from_the_face_value_column(paper_study):
     fits, loo = paper_study.cross_validation[e.hypothesis.name]
     assert f"c = {fits[1].fit.time_scale:.4f}" in text
     assert "left out as contradicting them" in text
-    assert "leave-one-out RMS log error decides" in text
-    assert "`fig11.mems.total.m50`" in text and "`fig08.mems.scale`" not in text
+    assert "the hypotheses are indistinguishable" in text
+    assert "strongest evidence" not in text and "pinned" not in text
+    # the "Not explained" list names the misses, not the numbers the explanation matches
+    unexplained = text.split("**Not explained**")[1].split("- **Noise**")[0]
+    assert "`fig11.mems.total.m50`" in unexplained and "`fig08.mems.scale`" not in unexplained
 
 
 def test_choice_text_for_each_outcome():
@@ -289,10 +303,24 @@ def test_write_results_and_the_readme_block(paper_study, tmp_path):
 
 def test_plot_and_frames(paper_study):
     fig = rc.plot_comparison(paper_study)
-    ax, bx = fig.axes[:2]
+    ax, cx, bx = fig.axes[:3]
     assert len(ax.get_yticklabels()) == 20
-    assert any("(dup)" in t.get_text() for t in ax.get_yticklabels())
+    tags = {t.get_text() for t in ax.get_yticklabels()}
+    assert {"fig05.mems.bias (fit)", "fig16.laser.scale.p50 (hit)", "fig08.mems.scale (weak)",
+            "fig09.fog.scale (miss)", "fig12.fog.total.m50 (hit)"} <= tags
     assert len(bx.get_yticklabels()) == 3 * len(paper_study.explanation.choice.tied)
+    assert any("refitted c range" in t.get_text() for t in bx.get_yticklabels())
+    assert not any("spread of the own c" in t.get_text() for t in bx.get_yticklabels())
+    # c number by number: one row per own c, the window c (1 +- 5 %)
+    assert [t.get_text() for t in cx.get_yticklabels()] == [o.id for o in paper_study.own_c]
+    c = paper_study.explanation.time_scale
+    assert_allclose(cx.get_xlim(), (0.95 * c, 1.05 * c), rtol=1e-12)
+    # fig05.mems.bias: model -5 deg at c = 1 (linear in c), so its digits [-2.0185, -2.0175]
+    # give c in [0.4035, 0.4037]: the drawn bar's ends
+    segs = [seg for coll in cx.collections for seg in coll.get_segments()]
+    y05 = len(paper_study.own_c) - 1
+    bar = [s for s in segs if np.allclose(s[:, 1], y05) and np.ptp(s[:, 0]) > 0]
+    assert_allclose(sorted(bar[0][:, 0]), [2.0175 / 5, 2.0185 / 5], rtol=1e-9)
     matplotlib.pyplot.close(fig)
     assert len(rc.implied_frame(paper_study)) == 14
     ov = rc.overview_frame(rc.frame_of(paper_study)).set_index("id")
@@ -311,3 +339,175 @@ def test_discrepancies_notebook_has_no_typed_winner():
     assert "figure_path" in params and "results_path" in params
     code = "".join("".join(c["source"]) for c in nb["cells"] if c["cell_type"] == "code")
     assert "write_results" in code and "readme_path" in code
+
+
+# --------------------------------------------------------------------------- the headline
+
+def test_headline_by_hand(paper_study):
+    text = rc.headline(paper_study)
+    # 20 numbers; the three bias numbers fit c; 17 others test 4 terms (laser, FOG and MEMS
+    # scale factor, MEMS acceleration sensitivity)
+    assert text.startswith("Of the paper's 20 numbers, 3 (MEMS bias, FOG bias, laser bias) fit "
+                           "the one free factor c = 0.4006, and the other 17 test 4 independent "
+                           "quantities under span = range and one time factor c (H3 or H4: "
+                           "indistinguishable, the curves use H4)")
+    # laser hit: 0.001039 / 0.0010415 = 0.99759 -> 0.24 % off; resolution 0.0000005 / 0.001039
+    assert ("the laser scale factor hits (fig16.laser.scale.p50 0.24% off at resolution "
+            "0.05%; 5 numbers hit)") in text
+    # FOG: fig12 p50 -0.0411 / -0.0410797 -> 0.05 % off; fig09 -0.0824 / -0.0080116 = 10.29
+    assert "the FOG scale factor is contradictory: fig12.fog.total.p50 0.05% off" in text
+    assert "fig09.fog.scale paper/explained = 10.3 (10-fold) misses" in text
+    # MEMS acceleration: -0.0168 / -0.081696 = 0.2056 -> 4.9-fold; -0.08 / -0.40848 = 0.1958
+    assert ("the MEMS acceleration sensitivity misses (fig05.mems.accel paper/explained = "
+            "0.206 (4.9-fold); fig17.mems.accel.a50 paper/explained = 0.196 (5.1-fold))") in text
+    # MEMS scale: Fig. 11 +50: -4.0216 / -4.10834 -> 2.11 % off at 12 sigma; -50: x2.12
+    assert ("the MEMS scale factor misses (fig11.mems.total.p50 2.11% off, 12 sigma; "
+            "fig11.mems.total.m50 paper/explained = 2.12 (2.1-fold), 16 sigma; its 3 one-digit "
+            "numbers are consistent within +-12.5% to +-25.0%)") in text
+    # the order: hits, contradictory, weak, misses
+    assert text.index("laser scale factor hits") < text.index("FOG scale factor is") < \
+        text.index("MEMS acceleration sensitivity misses")
+    assert "Of the 6 qualitative claims, at face value 3 hold, 3 hold partly and 0 do not hold" \
+        in text
+    assert ("3 change verdict under the explanation or on the paper's own numbers "
+            "(claim.noise_orders, claim.optical_bias_vs_noise, claim.scale_one_order)") in text
+
+
+def test_claims_three_ways_by_hand(paper_study):
+    by = paper_study.claims_by_setup
+    assert list(by) == ["face value", "explanation", "paper's numbers"]
+    face, expl = by["face value"]["claim.optical_bias_vs_noise"], \
+        by["explanation"]["claim.optical_bias_vs_noise"]
+    # face: log10(0.0266 / 0.0051002) = 0.717 orders, within 1
+    assert_allclose(face.numbers["fog_orders"], math.log10(0.0266 / 0.005100226987), rtol=1e-6)
+    assert face.status == "holds"
+    # explanation: sigma 0.0084 sqrt(0.40058 x 10 s) = 0.016816 vs |bias| 0.0010215: 1.22
+    sig = 0.0084 * math.sqrt(0.4005800574530509 * 10)
+    assert_allclose(expl.numbers["fog_orders"], math.log10(sig / 0.001021479147), rtol=1e-6)
+    assert expl.status == "partly"
+    # scale_one_order on the paper's numbers: FOG log10(0.0411 / 0.001) = 1.614 (the FOG noise
+    # shown is below the bias); within 0.5 of 1? no -> with laser also off: does not hold
+    sc = by["paper's numbers"]["claim.scale_one_order"]
+    assert_allclose(sc.numbers["fog_orders"], math.log10(0.0411 / 0.001), rtol=1e-9)
+    assert sc.status == "does not hold"
+    frame = rc.frame_of(paper_study).set_index("id")
+    assert frame.loc["claim.scale_one_order", "status_explanation"] == "does not hold"
+    assert "The verdict depends on the set-up" in frame.loc["claim.scale_one_order", "note"]
+    assert "depends on the set-up" not in frame.loc["claim.bias_orders", "note"]
+
+
+def test_fig11_note_numbers_by_hand(paper_study):
+    a = paper_study.fig11
+    note = rc.notes_of(paper_study)["fig11.mems.total.m50"]
+    # half difference (-0.2178 + 4.0216) / 2 = 1.9019 deg; the mean -2.1197 deg
+    assert_allclose(a.half_difference, 1.9019, rtol=1e-12)
+    assert_allclose(a.mean, -2.1197, rtol=1e-12)
+    assert "scale-factor term of 1.902 deg at 50 deg/s" in note
+    # under H4 the term is 2.0029 at +-50 deg/s (the fig14 values), odd in the rate: the
+    # explained half difference is it, and the explained mean the rest, -2.0029 - 0.0817
+    n = paper_study.evaluation.explained
+    assert_allclose(a.explained_half_difference, (n["fig11.mems.total.m50"]
+                                                  - n["fig11.mems.total.p50"]) / 2, rtol=1e-12)
+    assert_allclose(a.explained_half_difference, -n["fig14.mems.scale.p50"], rtol=1e-3)
+    assert_allclose(a.explained_mean, n["fig05.mems.bias"] + n["fig05.mems.accel"], rtol=1e-2)
+    assert f"{a.explained_half_difference:.4g} under H4" in note
+    # with that term, each total is about the explained mean +- the published half difference
+    # (the cross terms (1 + dK/K) move them by under 1 %)
+    assert_allclose(a.m50_under_fraction, a.explained_mean + a.half_difference, rtol=1e-2)
+    assert_allclose(a.p50_under_fraction, a.explained_mean - a.half_difference, rtol=1e-2)
+    m_ratio, p_ratio = -0.2178 / a.m50_under_fraction, -4.0216 / a.p50_under_fraction
+    assert 1.05 < m_ratio < 1.1 and 0.99 < p_ratio < 1.02
+    assert f"(paper/explained {m_ratio:.3f} and {p_ratio:.3f})" in note
+    # Figs. 8 and 14 are cited once each, the +50 deg/s value of Fig. 14 (its mirror is not)
+    assert note.count("Fig. 8 (") == 1 and note.count("Fig. 14 (") == 1
+    assert "Fig. 14 (-2 at 50 deg/s" in note and "Fig. 14 (2 at -50" not in note
+    # c of the laser number alone: 0.001039 / (50 x 0.0001 % ... ) -> the own c of fig16 p50
+    assert "which excludes the explanation's c = 0.4006" in note
+    assert "pinned" not in note
+
+
+def test_fig09_note_cites_the_original_not_its_mirror(paper_study):
+    note = rc.notes_of(paper_study)["fig09.fog.scale"]
+    assert "while fig15.fog.scale.p50 implies 0.02" in note and "fig15.fog.scale.m50" not in note
+
+
+def test_comparison_csv_names_each_number_s_group(paper_study, tmp_path):
+    rc.write_results(paper_study, tmp_path / "comparison.csv")
+    frame = pd.read_csv(tmp_path / "comparison.csv").set_index("id")
+    assert frame.loc["fig14.mems.scale.p50", "group"] == "MEMS scale factor"
+    assert frame.loc["fig14.mems.scale.p50", "tie"] == "x5"
+    assert frame.loc["fig14.mems.scale.p50", "test"] == "consistent (weak)"
+    assert_allclose(frame.loc["fig14.mems.scale.p50", "resolution"], 0.25, rtol=1e-9)
+    assert frame.loc["fig11.mems.total.p50", "test"] == "miss"
+    assert frame.loc["fig12.fog.total.m50", "noise_level"] == "shown"
+    assert frame.loc["fig16.laser.scale.p50", "group_verdict"] == "hit"
+    assert frame.loc["claim.optical_bias_vs_noise", "status_explanation"] == "partly"
+    oc = pd.read_csv(tmp_path / "own_c.csv").set_index("id")
+    assert_allclose(oc.loc["fig05.mems.bias", ["own_c", "c_low", "c_high"]].to_numpy(float),
+                    [2.018 / 5, 2.0175 / 5, 2.0185 / 5], rtol=1e-9)
+    cv = pd.read_csv(tmp_path / "cross_validation.csv")
+    assert set(cv["c_range_of"]) == {"own c of the numbers fitted",
+                                     "c refitted without each number in turn"}
+    md = (tmp_path / "comparison.md").read_text()
+    assert rc.headline(paper_study) in md
+
+
+def test_fig11_note_cites_a_mirror_only_without_its_original(paper_study):
+    from dataclasses import replace
+    a = paper_study.fig11
+    only_mirror = replace(a, scale_ids=("fig14.mems.scale.m50",))
+    note = rc._fig11_note(only_mirror, "H4", paper_study.explanation.time_scale)
+    assert "Fig. 14 (2 at -50 deg/s" in note
+    both = replace(a, scale_ids=("fig14.mems.scale.m50", "fig14.mems.scale.p50"))
+    note = rc._fig11_note(both, "H4", paper_study.explanation.time_scale)
+    assert "Fig. 14 (2 at -50" not in note and note.count("Fig. 14 (") == 1
+
+
+def test_claim_note_digits_and_z_columns(paper_study):
+    # Fig. 3 in the fixture: FOG 0.27, MEMS 0.11, laser 1.8e-4 deg/s: 2.45 and 0.00164
+    note = rc.claim_note(paper_study.claims["claim.fig3_noise"])
+    assert "laser/MEMS = 0.00164, FOG/MEMS = 2.45 " in note
+    tf = rc.tests_frame(paper_study).set_index("id")
+    # z against the closed-form sigma: (0.0389 - 0.0390363) / 0.0168155 = -0.0081
+    assert_allclose(tf.loc["fig12.fog.total.m50", "z_closed_form"], -0.00811, atol=5e-5)
+    # for MEMS the closed form applies: both z are the same, (-4.0216 + 4.10834) / 0.00708
+    assert_allclose(tf.loc["fig11.mems.total.p50", "z_closed_form"],
+                    tf.loc["fig11.mems.total.p50", "z"], rtol=1e-12)
+    assert 12 < tf.loc["fig11.mems.total.p50", "z"] < 12.5
+
+
+def test_c_agreement_sentence_and_ratio_columns(paper_study):
+    text = rc._c_agreement_text(paper_study)
+    # precise own c of the numbers not missed: fig16 0.001039 / 0.0026 = 0.39962 ... fig07
+    # 3.98e-6 / 9.8e-6 = 0.40612: a 1.6 % spread, intervals without a common value
+    assert text.startswith("the precise own c of the numbers the explanation does not miss")
+    assert "run from 0.3996 to 0.4061 (a 1.6% spread)" in text
+    assert "their digit intervals do not share a value" in text
+    assert "the scale factor numbers alone share 0.3996 to 0.3998" in text
+    frame = rc.frame_of(paper_study).set_index("id")
+    # published / reproduced with the face-value closed form as "reproduced"
+    rep = cmp.model_deg(cmp.paper_numbers()["fig05.mems.bias"], Conventions())
+    assert_allclose(frame.loc["fig05.mems.bias", "ratio"], -2.018 / rep, rtol=1e-12)
+    assert_allclose(frame.loc["fig05.mems.bias", "ratio"], 0.1849, rtol=1e-3)
+    nf = rc.noise_frame(paper_study).set_index("id")
+    assert_allclose(nf.loc["fig12.fog.total.m50", "deviation"],
+                    0.0389 - nf.loc["fig12.fog.total.m50", "noise_free"], rtol=1e-12)
+
+
+def test_consensus_ties_go_to_the_tighter_set():
+    from gyro_attitude.hypotheses import _consensus
+    # two sets of two within 5 %: {a, b} 4 % apart, {c, d} 3.3 % apart: the tighter wins
+    own = {"a": 1.0, "b": 1.04, "c": 1.2, "d": 1.24}
+    assert set(_consensus(own)) == {"c", "d"}
+
+
+def test_plot_offsets_are_centred(paper_study):
+    fig = rc.plot_comparison(paper_study)
+    ax = fig.axes[0]
+    ys = np.array([line.get_ydata() for line in ax.lines if line.get_marker() not in ("x", "None")
+                   and len(line.get_ydata()) == 20])
+    rows = np.arange(20)[::-1]
+    # each row's markers sit symmetrically about the row: mean offset 0, spacing 0.12
+    assert_allclose(ys.mean(axis=0), rows, atol=1e-12)
+    assert_allclose(np.diff(ys[:, 0]), 0.12, rtol=1e-12)
+    matplotlib.pyplot.close(fig)

@@ -49,9 +49,12 @@ class _KnownExplanation:
                                                ROLL_ONLY, scale_factor=sources.scale_factor)
 
 
-@pytest.fixture(autouse=True)
-def known_explanation(monkeypatch):
-    monkeypatch.setattr(comparison, "explanation", lambda: _KnownExplanation())
+KNOWN = _KnownExplanation()
+
+
+def test_run_figure_needs_an_explanation_for_figs_5_to_17():
+    with pytest.raises(ValueError, match="explanation"):
+        reproduction.run_figure(paper.figure_run("fig08", duration_s=0.1))
 
 
 def _rows(result):
@@ -64,7 +67,7 @@ def test_small_fig14_run_rows_are_the_closed_form_at_each_point():
     # scale factor alone, roll gyro only, 1 s: error = -omega dK/K t = -omega x 0.01 x 1 s
     run = paper.figure_run("fig14", SimOptions(conventions=ROLL_ONLY), duration_s=1.0,
                            sweep_values=[-50.0, 0.0, 50.0])
-    res = reproduction.run_figure(run)
+    res = reproduction.run_figure(run, KNOWN)
     rows = _rows(res)
     assert_allclose(rows["fig14.mems.scale.m50"]["value"], 0.5, rtol=1e-9)
     assert_allclose(rows["fig14.mems.scale.p50"]["value"], -0.5, rtol=1e-9)
@@ -88,7 +91,7 @@ def test_small_fig11_run_minus_50_row_is_the_closed_form_at_minus_50():
     # with B = 1 deg/s, S a = 0.02 x 10 / g deg/s, dK/K = 0.01; noise: N sqrt(1 s) (1 + dK/K)
     run = paper.figure_run("fig11", SimOptions(seed=11, conventions=ROLL_ONLY), duration_s=1.0,
                            sweep_values=[-50.0, 50.0])
-    res = reproduction.run_figure(run)
+    res = reproduction.run_figure(run, KNOWN)
     rows = _rows(res)
     m50 = -((-50 + 1 + 0.2 / G) * 1.01 + 50)
     p50 = -((50 + 1 + 0.2 / G) * 1.01 - 50)
@@ -103,7 +106,7 @@ def test_small_fig11_run_minus_50_row_is_the_closed_form_at_minus_50():
 
 def test_surface_rows_skip_published_points_that_were_not_swept():
     run = paper.figure_run("fig17", duration_s=1.0, sweep_values=[0.0, 25.0])
-    rows = _rows(reproduction.run_figure(run))
+    rows = _rows(reproduction.run_figure(run, KNOWN))
     assert "fig17.mems.accel.a50" not in rows and "fig17.mems.max_abs_final" in rows
     assert rows["fig17.mems.argmax_abs_final"]["unit"] == "m/s^2"
 
@@ -112,7 +115,7 @@ def test_surface_rows_skip_published_points_that_were_not_swept():
 
 def test_breakdown_rows_by_hand():
     run = paper.figure_run("fig05", SimOptions(seed=5, conventions=ROLL_ONLY), duration_s=1.0)
-    res = reproduction.run_figure(run)
+    res = reproduction.run_figure(run, KNOWN)
     rows = _rows(res)
     assert list(res.runs) == ["bias", "accel", "noise", "all"]
     assert_allclose(rows["fig05.mems.bias"]["value"], -1.0, rtol=1e-9)           # B t
@@ -131,9 +134,9 @@ def test_breakdown_rows_by_hand():
 
 def test_breakdown_on_paper_rows_use_the_papers_ids_and_conditions():
     run = paper.figure_run("fig08", SimOptions(seed=8))
-    res = reproduction.run_figure(run)
+    res = reproduction.run_figure(run, KNOWN)
     rows = _rows(res)
-    assert {r["conditions"] for r in rows.values()} == {show.CONDITIONS_PAPER}
+    assert {r["conditions"] for r in rows.values()} == {show.PAPER_CONDITIONS}
     # fig08 at face value, all three axes disturbed: the scale-factor error alone is
     # -10 deg/s x 1 % x 10 s = -1 deg (rotation about the roll axis only: no coupling)
     assert_allclose(rows["fig08.mems.scale"]["value"], -1.0, rtol=1e-9)
@@ -152,11 +155,11 @@ def _published_marks(fig):
 
 
 def test_published_marks_sit_on_their_panel_and_time_and_only_on_paper():
-    res = reproduction.run_figure(paper.figure_run("fig05", SimOptions(seed=5)))
+    res = reproduction.run_figure(paper.figure_run("fig05", SimOptions(seed=5)), KNOWN)
     marks = _published_marks(show.plot(res))
     assert sorted(marks) == sorted([(show.SOURCE_LABELS["bias"], 10.0, -2.018),
                                     (show.SOURCE_LABELS["accel"], 10.0, -0.0168)])
-    off = reproduction.run_figure(paper.figure_run("fig05", duration_s=0.5))
+    off = reproduction.run_figure(paper.figure_run("fig05", duration_s=0.5), KNOWN)
     assert _published_marks(show.plot(off)) == []
 
 
@@ -164,7 +167,7 @@ def test_surface_marks_sit_at_their_swept_values():
     run = paper.figure_run("fig16", duration_s=10.0, sweep_values=np.arange(-50.0, 51.0, 25.0))
     assert not run.matches_paper          # a coarser sweep than the paper's
     run = paper.figure_run("fig16")
-    res = reproduction.run_figure(run)
+    res = reproduction.run_figure(run, KNOWN)
     marks = [(x, y) for _, x, y in _published_marks(show.plot(res))]
     assert sorted(marks) == [(-50.0, 0.001039), (50.0, -0.001039)]
 
@@ -173,7 +176,7 @@ def test_surface_marks_sit_at_their_swept_values():
 
 def test_model_output_rows_and_text():
     run = paper.figure_run("fig03", SimOptions(seed=3), duration_s=1.0)
-    res = reproduction.run_figure(run)
+    res = reproduction.run_figure(run, KNOWN)
     rows = _rows(res)
     # MEMS output - input: (10 + B + S a)(1 + dK/K) - 10 on average; B = 1, S a = 0.2/g
     assert_allclose(rows["fig03.mems.deviation_mean"]["value"], (11 + 0.2 / G) * 1.01 - 10,
@@ -182,20 +185,37 @@ def test_model_output_rows_and_text():
     assert_allclose(rows["fig03.mems.deviation_std"]["value"], 0.0035 * np.sqrt(1000) * 1.01,
                     rtol=0.1)
     assert rows["fig03.fog.deviation_std"]["unit"] == "deg/s"
+    # the mean roll output: the input 10 deg/s plus the mean deviation (output - input), the
+    # same on average as (11 + 0.2/g) x 1.01 deg/s
+    for g in ("mems", "fog", "laser"):
+        assert_allclose(rows[f"fig03.{g}.output_mean"]["value"],
+                        10.0 + rows[f"fig03.{g}.deviation_mean"]["value"], rtol=1e-12)
+        assert rows[f"fig03.{g}.output_mean"]["unit"] == "deg/s"
+    assert_allclose(rows["fig03.mems.output_mean"]["value"], (11 + 0.2 / G) * 1.01,
+                    atol=5 * 0.0035 * np.sqrt(1000) * 1.01 / np.sqrt(1000))
+    assert_allclose(res.output_dps["MEMS"].mean(), rows["fig03.mems.output_mean"]["value"],
+                    rtol=1e-12)
+    # the deviation std is the sample std (ddof = 1) of output - input
+    d = res.output_dps["MEMS"] - res.input_dps
+    assert_allclose(rows["fig03.mems.deviation_std"]["value"],
+                    np.sqrt(np.sum((d - d.mean()) ** 2) / (d.size - 1)), rtol=1e-9)
     text = show.what_we_see(res).data
     ratio = rows["fig03.fog.deviation_std"]["value"] / rows["fig03.mems.deviation_std"]["value"]
     assert f"FOG/MEMS = {ratio:.3g}" in text and "FOG is **more** noisy" in text
 
 
 def test_what_we_see_states_the_published_comparison_from_the_numbers():
-    res = reproduction.run_figure(paper.figure_run("fig08", SimOptions(seed=8)))
+    res = reproduction.run_figure(paper.figure_run("fig08", SimOptions(seed=8)), KNOWN)
     text = show.what_we_see(res).data
     # face value -1 deg; the paper -0.4; explained (known explanation): -0.5 deg, outside
     # the printed interval [-0.45, -0.35]
     assert "`fig08.mems.scale`: reproduced **-1 deg**" in text
     assert "paper / reproduced = 0.4" in text
-    assert "under known -0.5 deg, outside the interval [-0.45, -0.35]" in text
-    off = reproduction.run_figure(paper.figure_run("fig08", duration_s=0.5))
+    assert ("under known -0.5 deg (paper / explained = 0.8), outside the interval "
+            "[-0.45, -0.35]") in text
+    # the known explanation is no fitted hypothesis: no test verdict is claimed for it
+    assert "as a test" not in text
+    off = reproduction.run_figure(paper.figure_run("fig08", duration_s=0.5), KNOWN)
     assert "no published number applies" in show.what_we_see(off).data
     assert "`fig08.mems.scale`" not in show.what_we_see(off).data
 
@@ -222,17 +242,18 @@ def test_a_noise_dominated_agreement_is_called_so():
     # +50 deg/s the noise-free value is -((50 + B)(1 + 2e-4) - 50) x 5 s with B = 1.7e-6 x 300
     # deg/s, i.e. -0.05255 deg, and the noise sigma 0.0084 sqrt(5 s) (1 + 2e-4) = 0.01879 deg:
     # |value| < 3 sigma, so the text must not count the agreement
-    res = reproduction.run_figure(paper.figure_run("fig12", SimOptions(seed=12)))
+    res = reproduction.run_figure(paper.figure_run("fig12", SimOptions(seed=12)), KNOWN)
     expected = -((50 + 1.7e-6 * 300) * (1 + 2e-4) - 50) * 5
     j = int(np.argmin(np.abs(res.x - 50.0)))
     assert_allclose(res.explained_final_deg[j], expected, rtol=1e-9)
     assert_allclose(res.explained_sigma_final_deg, 0.0084 * np.sqrt(5) * (1 + 2e-4), rtol=1e-9)
     text = show.what_we_see(res).data
     line = next(s for s in text.splitlines() if s.startswith("- `fig12.fog.total.p50`"))
-    assert "noise sigma is 0.0188 deg (36% of the noise-free value): noise-dominated" in line
+    assert ("N sqrt(t) noise sigma is 0.0188 deg (36% of the noise-free value): "
+            "noise-dominated at that level") in line
     # a deterministic figure has no such remark
     assert "noise-dominated" not in show.what_we_see(
-        reproduction.run_figure(paper.figure_run("fig16"))).data
+        reproduction.run_figure(paper.figure_run("fig16"), KNOWN)).data
 
 
 def test_model_output_gyros_have_independent_noise():
@@ -242,3 +263,134 @@ def test_model_output_gyros_have_independent_noise():
     dev = {g: res.output_dps[g] - res.input_dps for g in res.run.gyros}
     r = np.corrcoef(dev["MEMS"], dev["FOG"])[0, 1]
     assert abs(r) < 5 / np.sqrt(1000)          # 1000 samples: |r| ~ 1/sqrt(n) if independent
+
+
+def test_what_we_see_gives_the_size_of_a_miss_and_comments_a_far_star():
+    # Fig. 5 under the fitted explanation: the acceleration term is -S a_r c t to first order,
+    # S = 0.02 (deg/s)/g, a_r = 10 m/s^2, t = 10 s; the paper prints -0.0168 deg
+    expl = comparison.explanation()
+    res = reproduction.run_figure(paper.figure_run("fig05", SimOptions(seed=5)), expl)
+    c = expl.time_scale
+    e = float(res.explained_deg["accel"][-1])
+    assert_allclose(e, -0.02 * 10 / G * 10 * c, rtol=5e-3)   # first order vs the exact form
+    ratio = -0.0168 / e
+    line = next(s for s in show.what_we_see(res).data.splitlines()
+                if s.startswith("- `fig05.mems.accel`"))
+    assert f"paper / explained = {ratio:.4g}" in line
+    assert f"**miss** (resolution {0.00005 / 0.0168:.2%}" in line
+    assert f"({1 / ratio:.2g}-fold)" in line and "4.9-fold" in line
+    assert "the star lies **4.9-fold** from the explanation's curve" in line
+    # a hit has no such comment
+    hit = next(s for s in show.what_we_see(res).data.splitlines()
+               if s.startswith("- `fig05.mems.bias`"))
+    assert "star lies" not in hit
+
+
+def test_surface_z_unit_carries_the_power_of_ten():
+    assert show._z_exponent(np.array([2.6e-3, -1e-3])) == -3
+    assert show._z_exponent(np.array([5e-5])) == -6
+    assert show._z_exponent(np.array([-4.0, 0.5])) == 0
+    assert show._z_exponent(np.array([0.01])) == 0
+    res = reproduction.run_figure(paper.figure_run("fig16"), KNOWN)
+    fig = show.plot(res)
+    ax3 = fig.axes[0]
+    assert ax3.get_zlabel() == "roll error [$10^{-3}$ deg]"
+    # the published stars are drawn in that unit: fig16 +50 deg/s at -0.001039 deg -> -1.039
+    zs = sorted(float(z) for coll in ax3.collections[1:] for z in coll._offsets3d[2])
+    assert_allclose(zs, [-1.039, 1.039], rtol=1e-9)
+    matplotlib.pyplot.close(fig)
+
+
+def test_model_output_plot_draws_the_deviation_panel():
+    res = reproduction.run_figure(paper.figure_run("fig03", SimOptions(seed=3), duration_s=1.0))
+    fig = show.plot(res)
+    axes = fig.axes
+    assert len(axes) == 6                       # three gyros, output and deviation each
+    for k, g in enumerate(res.run.gyros):
+        out, dev = axes[2 * k], axes[2 * k + 1]
+        assert_allclose(out.lines[0].get_ydata(), res.output_dps[g], rtol=0, atol=0)
+        assert_allclose(out.lines[1].get_ydata(), res.input_dps, rtol=0, atol=0)
+        assert_allclose(dev.lines[0].get_ydata(), res.output_dps[g] - res.input_dps, rtol=0,
+                        atol=0)
+        assert dev.get_title(loc="left") == f"{g}: deviation from the input"
+    matplotlib.pyplot.close(fig)
+
+
+def test_breakdown_bands_are_mean_plus_minus_three_sigma():
+    # the noise band of the noise panel: closed form (0 for noise alone) +- 3 sigma at face
+    # value, sigma = 0.0035 sqrt(t) (1 + 0) for MEMS noise alone (no scale factor on)
+    run = paper.figure_run("fig05", SimOptions(seed=5), duration_s=1.0)
+    res = reproduction.run_figure(run, KNOWN)
+    fig = show.plot(res)
+    ax = fig.axes[list(res.runs).index("noise")]
+    band = next(c for c in ax.collections if "face value" in c.get_label())
+    verts = band.get_paths()[0].vertices
+    t = res.t_s
+    top = 3 * 0.0035 * np.sqrt(t[-1])
+    assert_allclose(verts[:, 1].max(), top, rtol=1e-6)
+    assert_allclose(verts[:, 1].min(), -top, rtol=1e-6)
+    matplotlib.pyplot.close(fig)
+
+
+def test_surface_slice_band_and_far_star_label():
+    # Fig. 11 under the fitted explanation: the band is explained +- 3 sigma (sigma = the
+    # explanation's closed form); the -50 deg/s star, paper -0.2178 deg against about -0.1025
+    # explained, is labelled with its ratio; the +50 deg/s star (2 % off) is not
+    expl = comparison.explanation()
+    res = reproduction.run_figure(paper.figure_run("fig11", SimOptions(seed=11)), expl)
+    fig = show.plot(res)
+    ax = fig.axes[-1]
+    band = next(c for c in ax.collections if "explanation" in c.get_label())
+    y = band.get_paths()[0].vertices[:, 1]
+    s = res.explained_sigma_final_deg
+    assert_allclose(s, 0.0035 * np.sqrt(expl.time_scale * 10) * 1.01, rtol=1e-6)
+    assert_allclose([y.max(), y.min()], [np.max(res.explained_final_deg + 3 * s),
+                                         np.min(res.explained_final_deg - 3 * s)], rtol=1e-9)
+    texts = {t.get_text() for t in ax.texts}
+    j = int(np.argmin(np.abs(res.x + 50)))
+    r = -0.2178 / res.explained_final_deg[j]
+    assert 2.0 < r < 2.2
+    assert f"-0.2178 (paper/explained {r:.3g})" in texts and "-4.0216" in texts
+    # the legend sits below the axes (its star off every curve)
+    assert ax.get_legend().get_bbox_to_anchor().y0 < ax.get_window_extent().y0
+    matplotlib.pyplot.close(fig)
+
+
+def test_noise_free_surface_draws_no_band():
+    res = reproduction.run_figure(paper.figure_run("fig16"), KNOWN)
+    fig = show.plot(res)
+    ax = fig.axes[-1]
+    assert not [c for c in ax.collections if "sigma" in c.get_label()]
+    assert not any("sigma" in t.get_text() for t in ax.get_legend().get_texts())
+    matplotlib.pyplot.close(fig)
+
+
+def test_surface_rows_only_for_the_published_points_swept():
+    # swept 0 and 50 deg/s only: the +50 deg/s row is written, the -50 deg/s one is not
+    run = paper.figure_run("fig14", SimOptions(conventions=ROLL_ONLY), duration_s=1.0,
+                           sweep_values=[0.0, 50.0])
+    rows = _rows(reproduction.run_figure(run, KNOWN))
+    assert "fig14.mems.scale.p50" in rows and "fig14.mems.scale.m50" not in rows
+    assert_allclose(rows["fig14.mems.scale.p50"]["value"], -0.5, rtol=1e-9)
+
+
+def test_plot_title_marks_off_paper_runs_only():
+    on = show.plot(reproduction.run_figure(paper.figure_run("fig16"), KNOWN))
+    off = show.plot(reproduction.run_figure(paper.figure_run("fig16", duration_s=1.0), KNOWN))
+    assert "[off-paper conditions]" not in on._suptitle.get_text()
+    assert on._suptitle.get_text().startswith("Paper Fig. 16: Gyro laser")
+    assert off._suptitle.get_text().endswith("1 s  [off-paper conditions]")
+    matplotlib.pyplot.close(on)
+    matplotlib.pyplot.close(off)
+
+
+def test_breakdown_closed_form_is_the_roll_channel():
+    # Fig. 8's scale-factor panel at face value over 1 s: roll error -omega dK/K t = -10 deg/s
+    # x 1 % x 1 s = -0.1 deg (the pitch and yaw gyros see no rate: no error there)
+    res = reproduction.run_figure(paper.figure_run("fig08", SimOptions(seed=8), duration_s=1.0),
+                                  KNOWN)
+    assert_allclose(res.closed_form_deg["scale_factor"][-1], -0.1, rtol=1e-9)
+    # the accel panel: -S a t = -0.02 (deg/s)/g x 10/g x 1 s = -0.0204 deg to first order
+    assert_allclose(res.closed_form_deg["accel"][-1], -0.02 * 10 / G, rtol=1e-3)
+    text = show.what_we_see(res).data
+    assert f"closed form {res.closed_form_deg['scale_factor'][-1]:.4g} deg" in text

@@ -12,7 +12,8 @@ gyro_attitude.report.comparison writes the sentences.
 API
 ---
 PAPER_CONDITIONS, Reproduced, read_results, paper_values, claim_inputs
-    Results rows with their conditions; the values run under the paper's conditions.
+    Results rows with their conditions; the values run under the paper's conditions
+    (gyro_attitude.results_contract, re-exported).
 ImpliedParameter, implied_parameters
     The B, S or dK/K each single-source number implies under the explanation.
 NoiseDeviation, noise_deviations, NoiseSummary, noise_summary
@@ -28,90 +29,22 @@ Study, study
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, replace
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Mapping
 
 import numpy as np
-import pandas as pd
 
 from . import comparison as cmp
-from . import paper
+from . import evidence, paper
+from .results_contract import (PAPER_CONDITIONS, Reproduced, claim_inputs, paper_values,
+                               read_results)
 from .sensors import NOISE_CONVENTIONS, get_gyro, span_dps
 
 __all__ = ["PAPER_CONDITIONS", "Reproduced", "read_results", "paper_values", "claim_inputs",
            "ImpliedParameter", "implied_parameters", "NoiseDeviation", "noise_deviations",
            "NoiseSummary", "noise_summary", "Fig11Analysis", "fig11_analysis", "FaceRatios",
            "face_ratios", "Study", "study"]
-
-PAPER_CONDITIONS = "paper"   # the `conditions` of a row run under the paper's conditions
-
-
-@dataclass(frozen=True)
-class Reproduced:
-    """One results row.
-
-    Attributes
-    ----------
-    quantity : str
-    value : float
-    unit : str
-    conditions : str or None
-        "paper", "off-paper: <what differed>", or None when the file has no conditions column.
-    path : str
-        The file it came from.
-    """
-
-    quantity: str
-    value: float
-    unit: str
-    conditions: str | None
-    path: str
-
-    @property
-    def under_paper_conditions(self) -> bool:
-        return self.conditions == PAPER_CONDITIONS
-
-
-def read_results(results_dir: "str | Path") -> dict[str, Reproduced]:
-    """Every row of every results_dir/*.csv whose first columns are quantity, value.
-
-    Non-numeric values are skipped; a later file's row replaces an earlier one of the same
-    quantity (files in sorted order).
-    """
-    out = {}
-    for path in sorted(Path(results_dir).glob("*.csv")):
-        frame = pd.read_csv(path, dtype=str, keep_default_na=False)
-        if list(frame.columns[:2]) != ["quantity", "value"]:
-            continue
-        has_cond = "conditions" in frame.columns
-        for r in frame.to_dict("records"):
-            try:
-                v = float(r["value"])
-            except ValueError:
-                continue
-            out[r["quantity"]] = Reproduced(r["quantity"], v, r.get("unit", ""),
-                                            r["conditions"] if has_cond else None, str(path))
-    return out
-
-
-def paper_values(reproduced: Mapping[str, Reproduced]) -> dict[str, float]:
-    """quantity -> value for the rows run under the paper's conditions only."""
-    return {q: r.value for q, r in reproduced.items() if r.under_paper_conditions}
-
-
-def claim_inputs(reproduced: Mapping[str, Reproduced]) -> dict[str, float]:
-    """The values the claims are judged on.
-
-    The rows run under the paper's conditions, and the three-axes study's rows (its file has
-    no conditions column: it is not one of the paper's figures, and the claim it tests states
-    no conditions of its own).
-    """
-    out = paper_values(reproduced)
-    out.update({q: r.value for q, r in reproduced.items()
-                if q.startswith("three_axes.") and r.conditions is None})
-    return out
-
 
 # --------------------------------------------------------------------------- implied parameters
 
@@ -421,6 +354,13 @@ class Study:
     noise : list of NoiseDeviation
     noise_summary : NoiseSummary or None
     face : FaceRatios
+    tests : evidence.Tests
+        The numbers as tests of the explanation, grouped by the term they test.
+    own_c : list of evidence.OwnC
+        Each number's own c with the interval its digits allow.
+    claims_by_setup : dict set-up -> dict id -> comparison.ClaimVerdict
+        The claims judged at face value, under the explanation and on the paper's own
+        numbers (evidence.CLAIM_SETUPS).
     """
 
     explanation: cmp.Explanation
@@ -435,6 +375,9 @@ class Study:
     noise: list
     noise_summary: NoiseSummary | None
     face: FaceRatios
+    tests: object = None
+    own_c: list = field(default_factory=list)
+    claims_by_setup: dict = field(default_factory=dict)
 
     @property
     def evaluation(self) -> cmp.Evaluation:
@@ -457,6 +400,11 @@ def study(results_dir: "str | Path") -> Study:
     conditions = {i: rep[i].conditions for i in ids if i in rep}
     rows = cmp.build_table(paper_values(rep), expl)
     noise = noise_deviations(expl)
-    return Study(expl, evs, cv, rep, conditions, rows, cmp.claim_verdicts(claim_inputs(rep)),
+    ev = next(e for e in evs if e.hypothesis.name == expl.hypothesis.name)
+    tests = evidence.tests(ev)
+    inputs = claim_inputs(rep)
+    by_setup = {k: cmp.claim_verdicts(v)
+                for k, v in evidence.claim_values(inputs, ev, tests).items()}
+    return Study(expl, evs, cv, rep, conditions, rows, by_setup[evidence.CLAIM_SETUPS[0]],
                  implied_parameters(expl), fig11_analysis(expl), noise, noise_summary(noise),
-                 face_ratios())
+                 face_ratios(), tests, evidence.own_c_table(ev), by_setup)

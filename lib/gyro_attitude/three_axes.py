@@ -95,8 +95,8 @@ SOURCES = {
 DEFAULT_RATES_DPS = (10.0, 50.0)
 # 9 deg/s x 10 s ends exactly at 90 deg pitch; 10 deg/s crosses it at t = 9 s.
 GIMBAL_RATES_DPS = (9.0, 10.0)
-# comparison.claim_verdicts grades claim.three_axes from three_axes.max_ratio with these
-# thresholds (holds <= 1.5, partly <= 3); mirrored here for the notebook's text only.
+# The grades of claim.three_axes from three_axes.max_ratio (holds <= 1.5, partly <= 3): their one
+# definition; the comparison and the notebook's text read them through results_contract.
 HOLDS_RATIO = 1.5
 PARTLY_RATIO = 3.0
 # (T2) holds to rounding: observed rotation_ratio - 1 <= 1e-9 (laser bias at 50 deg/s)

@@ -5,10 +5,11 @@ Every function reads result fields (gyro_attitude.reproduction) and the paper's 
 
 API
 ---
-CONDITIONS_PAPER
-    The `conditions` value of a result row from a run under the paper's conditions.
+PAPER_CONDITIONS
+    The `conditions` value of a result row from a run under the paper's conditions
+    (results_contract.PAPER_CONDITIONS, re-exported).
 conditions_label
-    "paper", or "off-paper: <what differed>".
+    "paper", or "off-paper: <what differed>" (results_contract.conditions_label of the run).
 result_rows
     The rows of results/figNN.csv (quantity, value, unit, conditions).
 write_results
@@ -28,37 +29,29 @@ import numpy as np
 import matplotlib.pyplot as plt
 from IPython.display import Image, Markdown
 
-from .. import comparison, paper
+from .. import comparison, evidence, paper
 from .._validate import grid_index
 from ..experiment import SimOptions
 from ..paper import FigureRun
 from ..reproduction import BreakdownResult, ModelOutputResult, SurfaceResult
-from . import results as results_io
+from .. import results_contract as contract
+from . import comparison as report_comparison
 from .style import (EXPLAINED_STYLE, GYRO_COLOURS, OKABE_ITO, SOURCE_COLOURS, SOURCE_LABELS,
                     mark_published, savefig)
 
-__all__ = ["CONDITIONS_PAPER", "conditions_label", "result_rows", "write_results", "plot",
+__all__ = ["PAPER_CONDITIONS", "conditions_label", "result_rows", "write_results", "plot",
            "save", "paper_text", "run_text", "what_we_see", "RESULT_COLUMNS"]
 
-CONDITIONS_PAPER = "paper"
-RESULT_COLUMNS = ("quantity", "value", "unit", "conditions")
-N_SIGMA = 3.0
+PAPER_CONDITIONS = contract.PAPER_CONDITIONS
+RESULT_COLUMNS = contract.RESULT_COLUMNS
+N_SIGMA = comparison.NOISE_BAND_SIGMA
+FAR_FACTOR = 1.5    # a star this many times off its explanation curve gets a comment
 GYRO_TEXT = {"MEMS": "Gyro MEMS", "FOG": "FOG", "laser": "Gyro laser"}
-
-
-def _fmt_value(v) -> str:
-    if isinstance(v, float):
-        return f"{v:g}"
-    if isinstance(v, tuple):
-        return repr(tuple(str(a) if isinstance(a, str) else a for a in v))
-    return str(v)
 
 
 def conditions_label(run: FigureRun) -> str:
     """"paper" for a run under the paper's conditions and the defaults, else what differed."""
-    if run.matches_paper:
-        return CONDITIONS_PAPER
-    return "off-paper: " + "; ".join(f"{k} = {_fmt_value(v)}" for k, v in run.differences.items())
+    return contract.conditions_label(run.differences)
 
 
 # --------------------------------------------------------------------------- rows
@@ -71,7 +64,7 @@ def result_rows(result) -> list[dict]:
     """The rows a figure notebook writes.
 
     Breakdown: each panel's final roll error under its result id, and for noisy panels the
-    closed-form noise sigma (id + ".sigma_closed_form"). Surface: the final error at each
+    closed-form noise sigma (results_contract.sigma_name). Surface: the final error at each
     published point that the run swept, plus the largest |final error|, where it is, and the
     largest distance from the closed form. Fig. 3: per gyro the mean output and the mean and std
     of output - input. Every row carries conditions_label(run).
@@ -83,11 +76,11 @@ def result_rows(result) -> list[dict]:
     rows = []
     if isinstance(result, ModelOutputResult):
         for g in run.gyros:
-            rows += [_row(paper.figure_quantity(fig, g, "output_mean"),
+            rows += [_row(contract.model_output_name(fig, g, "output_mean"),
                           result.output_mean_dps[g], "deg/s", cond),
-                     _row(paper.figure_quantity(fig, g, "deviation_mean"),
+                     _row(contract.model_output_name(fig, g, "deviation_mean"),
                           result.deviation_mean_dps[g], "deg/s", cond),
-                     _row(paper.figure_quantity(fig, g, "deviation_std"),
+                     _row(contract.model_output_name(fig, g, "deviation_std"),
                           result.deviation_std_dps[g], "deg/s", cond)]
         return rows
     if isinstance(result, BreakdownResult):
@@ -95,7 +88,7 @@ def result_rows(result) -> list[dict]:
             rid = paper.result_id(fig, run.gyro, key)
             rows.append(_row(rid, result.final_deg(key), "deg", cond))
             if key in result.noise_sigma_deg:
-                rows.append(_row(rid + ".sigma_closed_form", result.noise_sigma_deg[key][-1],
+                rows.append(_row(contract.sigma_name(rid), result.noise_sigma_deg[key][-1],
                                  "deg", cond))
         return rows
     if isinstance(result, SurfaceResult):
@@ -107,11 +100,11 @@ def result_rows(result) -> list[dict]:
                                  result.final_at(p.x), "deg", cond))
         final = result.final_deg
         i = int(np.argmax(np.abs(final)))
-        rows += [_row(paper.figure_quantity(fig, run.gyro, "max_abs_final"), abs(final[i]),
+        rows += [_row(contract.surface_name(fig, run.gyro, "max_abs_final"), abs(final[i]),
                       "deg", cond),
-                 _row(paper.figure_quantity(fig, run.gyro, "argmax_abs_final"), result.x[i],
+                 _row(contract.surface_name(fig, run.gyro, "argmax_abs_final"), result.x[i],
                       spec.sweep_unit, cond),
-                 _row(paper.figure_quantity(fig, run.gyro, "max_abs_minus_closed_form"),
+                 _row(contract.surface_name(fig, run.gyro, "max_abs_minus_closed_form"),
                       np.max(np.abs(final - result.closed_form_final_deg)), "deg", cond)]
         return rows
     raise ValueError(f"result: not a figure result, got {type(result).__name__}")
@@ -119,7 +112,7 @@ def result_rows(result) -> list[dict]:
 
 def write_results(path, result):
     """Write result_rows(result) to a CSV (atomically)."""
-    return results_io.write_table(path, result_rows(result), RESULT_COLUMNS)
+    return contract.write_table(path, result_rows(result), RESULT_COLUMNS)
 
 
 # --------------------------------------------------------------------------- plots
@@ -208,6 +201,14 @@ def _plot_breakdown(result: BreakdownResult):
     return fig
 
 
+def _z_exponent(values) -> int:
+    """The power of ten (a multiple of 3) of the 3-D z unit: 0 unless |values| < 0.01."""
+    m = float(np.nanmax(np.abs(values))) if np.size(values) else 0.0
+    if not np.isfinite(m) or m >= 0.01 or m == 0.0:
+        return 0
+    return int(3 * np.floor(np.log10(m) / 3))
+
+
 def _plot_surface(result: SurfaceResult):
     run = result.run
     spec = run.spec
@@ -215,18 +216,22 @@ def _plot_surface(result: SurfaceResult):
                else "acceleration $a_r$ [m/s$^2$]")
     t, err = result.error_run.t_s, np.asarray(result.error_run.roll_error_deg)
     marks = paper.published_for_figure(spec.figure) if run.matches_paper else []
-    fig = plt.figure(figsize=(10.5, 4.2))
+    fig = plt.figure(figsize=(10.5, 4.8))
     ax3 = fig.add_subplot(1, 2, 1, projection="3d")
     step_t = max(1, len(t) // 100)
     tt, xx = np.meshgrid(t[::step_t], result.x)
-    ax3.plot_surface(tt, xx, err[:, ::step_t], cmap="cividis", linewidth=0, antialiased=False,
+    # the z unit carries the power of ten: a 3-D axis draws its offset text over the z label
+    zexp = _z_exponent(err)
+    zs = 10.0 ** -zexp
+    ax3.plot_surface(tt, xx, err[:, ::step_t] * zs, cmap="cividis", linewidth=0,
+                     antialiased=False,
                      rcount=50, ccount=50)
     for p in marks:
-        ax3.scatter([p.t_s], [p.x], [p.value], marker="*", s=80, color=OKABE_ITO["orange"],
+        ax3.scatter([p.t_s], [p.x], [p.value * zs], marker="*", s=80, color=OKABE_ITO["orange"],
                     edgecolor="black", depthshade=False)
     ax3.set_xlabel("time [s]")
     ax3.set_ylabel(x_label)
-    ax3.set_zlabel("roll error [deg]")
+    ax3.set_zlabel("roll error [deg]" if zexp == 0 else f"roll error [$10^{{{zexp}}}$ deg]")
     ax3.set_title("roll error surface (face value)", loc="left")
     ax = fig.add_subplot(1, 2, 2)
     if result.noise_sigma_final_deg > 0:
@@ -242,12 +247,19 @@ def _plot_surface(result: SurfaceResult):
             **EXPLAINED_STYLE)
     for i, p in enumerate(marks):
         mark_published(ax, p.x, p.value, "paper" if i == 0 else None)
-        ax.annotate(p.printed, (p.x, p.value), textcoords="offset points", xytext=(6, 6),
-                    fontsize=7.5)
+        j = grid_index(result.x, p.x, "x", "swept value")
+        e = float(result.explained_final_deg[j])
+        r = p.value / e if e else float("inf")
+        far = not (1 / FAR_FACTOR < r < FAR_FACTOR)
+        ax.annotate(p.printed + (f" (paper/explained {r:.3g})" if far else ""), (p.x, p.value),
+                    textcoords="offset points", xytext=(6, 6), fontsize=7.5,
+                    fontweight="bold" if far else "normal")
     ax.set_xlabel(x_label)
     ax.set_ylabel(f"roll error at t = {t[-1]:g} s [deg]")
     ax.set_title("final-time slice", loc="left")
-    ax.legend(loc="best", fontsize=7, markerscale=0.6)
+    # below the axes: inside, the legend's star could sit on a curve
+    ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.16), ncol=2, fontsize=7,
+              markerscale=0.6)
     fig.suptitle(_title(run))
     fig.tight_layout()
     return fig
@@ -315,26 +327,49 @@ def run_text(run: FigureRun) -> Markdown:
         lines.append("These are the paper's conditions with the library's defaults: the results "
                      "below are written under the paper's ids and enter the comparison table.")
     else:
-        lines.append("**Off the paper's conditions** (" + conditions_label(run)[11:] + "): the "
+        what = conditions_label(run)[len(contract.OFF_PAPER_PREFIX):]
+        lines.append(f"**Off the paper's conditions** ({what}): the "
                      "results are marked `off-paper` in the results file, the published values "
                      "are not drawn, and the comparison table does not use them.")
     return Markdown("\n\n".join(lines))
 
 
+def _tests(expl):
+    """The paper's numbers as tests of the explanation (evidence.tests), or None when the
+    explanation is not one of comparison.HYPOTHESES (then there is no fit to test)."""
+    if not isinstance(getattr(expl, "hypothesis", None), comparison.Hypothesis):
+        return None
+    return evidence.tests(comparison.evaluate_hypothesis(expl.hypothesis))
+
+
 def _compare_line(p, reproduced: float, explained: float, sigma: float, expl,
                   explained_sigma: float = 0.0) -> str:
     lo, hi = p.interval
-    inside = lo <= explained <= hi
+    inside = comparison.in_digits(explained, p.interval)    # the table's rule, with its tolerance
+    ratio = p.value / explained if explained else float("inf")
     s = (f"- `{p.id}`: reproduced **{reproduced:.4g} deg** at face value, paper {p.printed} deg "
          f"(paper / reproduced = {p.value / reproduced:.3g}); under {expl.hypothesis.name} "
-         f"{explained:.4g} deg, {'inside' if inside else 'outside'} the interval "
+         f"{explained:.4g} deg (paper / explained = {ratio:.4g}), "
+         f"{'inside' if inside else 'outside'} the interval "
          f"[{lo:g}, {hi:g}] the printed digits allow")
     if sigma > 0:
         s += f"; noise sigma at face value {sigma:.3g} deg"
+    t = _tests(expl)
+    m = t.numbers.get(p.id) if t is not None else None
     if explained_sigma > 0 and abs(explained) < comparison.NOISE_BAND_SIGMA * explained_sigma:
-        s += (f"; under the explanation the noise sigma is {explained_sigma:.3g} deg "
-              f"({explained_sigma / abs(explained):.0%} of the noise-free value): "
-              "noise-dominated, so the agreement carries no weight as a test")
+        s += (f"; under the explanation the N sqrt(t) noise sigma is {explained_sigma:.3g} deg "
+              f"({explained_sigma / abs(explained):.0%} of the noise-free value)")
+        if m is not None and m.noise_source == "shown":
+            s += (f", but the paper's noisy {p.gyro} numbers show noise at most "
+                  f"{t.noise[p.gyro].shown_factor:.2g} of it, so at the level that applies "
+                  "the number is a test")
+        else:
+            s += ": noise-dominated at that level"
+    if m is not None and m.role == "predicted":
+        s += (f"; as a test of the {t.group_of(p.id).label}: **{m.verdict}** (resolution "
+              f"{m.resolution:.2%}; {report_comparison.miss_size(m)})")
+        if m.factor >= FAR_FACTOR:
+            s += (f"; the star lies **{m.factor:.2g}-fold** from the explanation's curve")
     return s + "."
 
 
