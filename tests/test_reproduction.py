@@ -78,7 +78,8 @@ def test_small_fig14_run_rows_are_the_closed_form_at_each_point():
     # largest |final| and where, and the distance to the closed form
     assert_allclose(rows["fig14.mems.max_abs_final"]["value"], 0.5, rtol=1e-9)
     assert rows["fig14.mems.argmax_abs_final"]["unit"] == "deg/s"
-    assert abs(rows["fig14.mems.argmax_abs_final"]["value"]) == 50.0
+    # +-50 deg/s are mirror images (0.5 and -0.5 deg): tied, the first swept value wins
+    assert rows["fig14.mems.argmax_abs_final"]["value"] == -50.0
     assert rows["fig14.mems.max_abs_minus_closed_form"]["value"] < 1e-9
     # the run is off the paper's conditions, and every row says what differed
     cond = {r["conditions"] for r in rows.values()}
@@ -394,3 +395,15 @@ def test_breakdown_closed_form_is_the_roll_channel():
     assert_allclose(res.closed_form_deg["accel"][-1], -0.02 * 10 / G, rtol=1e-3)
     text = show.what_we_see(res).data
     assert f"closed form {res.closed_form_deg['scale_factor'][-1]:.4g} deg" in text
+
+
+def test_largest_abs_index_breaks_ties_within_rounding_to_the_first_value():
+    # magnitudes nudged by 1e-12 relative either way (another machine's rounding) keep the
+    # same index; a real difference of 1e-3 decides
+    import types
+    for e in (-1e-12, 0.0, 1e-12):
+        for final in ([0.5 * (1 + e), 0.0, -0.5], [0.5, 0.0, -0.5 * (1 + e)]):
+            fake = types.SimpleNamespace(final_deg=np.array(final))
+            assert reproduction.SurfaceResult.largest_abs_index(fake) == 0, (e, final)
+    fake = types.SimpleNamespace(final_deg=np.array([0.5, 0.0, -0.5005]))
+    assert reproduction.SurfaceResult.largest_abs_index(fake) == 2

@@ -225,3 +225,23 @@ def test_roundoff_agreements_are_reported_below_the_floor_not_by_their_digits():
     for bad in (-1e-9, float("nan")):
         with pytest.raises(ValueError, match="rel_diff"):
             tolerance.roundoff(bad)
+
+
+def test_differences_are_compared_on_the_scale_of_what_they_differ():
+    # a 5.6e-8 relative change moves by 2e-12 on another libm (4e-5 of itself): rounding of its
+    # operands, within the tolerance on the scale 1 of the ratio; a real move of 2e-7 is not
+    head = "quantity,id,default_value,shift,mc_std_error,rel_change,unit\n"
+    old = (head + "q,fig12.fog,2.0,-1.1187506432e-07,0,-5.593753216e-08,deg\n").encode()
+    noise = (head + "q,fig12.fog,2.0,-1.1187915116e-07,0,-5.593957558e-08,deg\n").encode()
+    real = (head + "q,fig12.fog,2.0,-5.1187506432e-07,0,-2.5593753216e-07,deg\n").encode()
+    assert compare_csv(noise, old).within
+    assert not compare_csv(real, old).within
+    # the same in an (id, value, unit) table: a rel_error quantity, and an ordinary value
+    old = b"quantity,value,unit\nallan.mems.noise_density_rel_error,0.0002349318698,1\n" \
+          b"allan.mems.adev_1s,0.0002349318698,deg/s\n"
+    new = b"quantity,value,unit\nallan.mems.noise_density_rel_error,0.0002349314637,1\n" \
+          b"allan.mems.adev_1s,0.0002349318698,deg/s\n"
+    assert compare_csv(new, old).within
+    ordinary = b"quantity,value,unit\nallan.mems.noise_density_rel_error,0.0002349318698,1\n" \
+               b"allan.mems.adev_1s,0.0002349314637,deg/s\n"
+    assert not compare_csv(ordinary, old).within

@@ -15,6 +15,8 @@ ModelOutputResult, BreakdownResult, SurfaceResult
     What each kind of figure computes.
 run_figure
     The result for a FigureRun (dispatches on its kind).
+SurfaceResult.largest_abs_index, LARGEST_TIE_RTOL
+    Where the |final error| of a surface is largest; ties (mirror images) go to the first.
 """
 
 from __future__ import annotations
@@ -29,7 +31,13 @@ from .experiment import BREAKDOWN_SOURCES, ErrorRun
 from .paper import FigureRun
 from .sensors import ErrorSources
 
-__all__ = ["ModelOutputResult", "BreakdownResult", "SurfaceResult", "run_figure"]
+__all__ = ["ModelOutputResult", "BreakdownResult", "SurfaceResult", "run_figure",
+           "LARGEST_TIE_RTOL"]
+
+# |final errors| within this (relative) of the largest are tied: a scale-factor error at +-50
+# deg/s gives mirror images whose magnitudes differ by rounding alone (1e-12 between machines,
+# up to a few 1e-9 under directed rounding), so the largest goes to the first swept value
+LARGEST_TIE_RTOL = 1e-6
 
 
 @dataclass(frozen=True)
@@ -132,6 +140,12 @@ class SurfaceResult:
     def final_at(self, x: float) -> float:
         """The simulated final roll error at one swept value (ValueError if not swept)."""
         return float(self.final_deg[grid_index(self.x, x, "x", "swept value")])
+
+    def largest_abs_index(self) -> int:
+        """Index of the largest |final error|: the first swept value within LARGEST_TIE_RTOL of
+        the maximum (mirror images tie; no choice between them is left to rounding)."""
+        mag = np.abs(self.final_deg)
+        return int(np.flatnonzero(mag >= mag.max() * (1.0 - LARGEST_TIE_RTOL))[0])
 
 
 def _model_output(run: FigureRun, expl=None) -> ModelOutputResult:

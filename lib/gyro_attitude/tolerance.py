@@ -31,6 +31,13 @@ IMAGE_RMS_TOL = 0.5
     of a marker's edge that cross a pixel boundary (6 pixels, rms 0.23 seen on the second code
     path). What a real move draws: a star marker shifted by one pixel ~1, a curve shifted by one
     pixel ~5, a changed digit in a label ~1 to 2.
+Differences
+    A difference of two computed values keeps their absolute rounding, which cancellation does
+    not shrink: a 5.6e-8 relative change of a value moves by 4e-5 of itself on another libm.
+    So a relative difference (a CSV column, or a row's quantity, named rel_...) is compared on
+    the scale 1 of the ratio it comes from, and a shift or its standard error (columns "shift",
+    "mc_std_error" beside "default_value") on the scale of that value: the allowed difference
+    is at least RTOL x that scale.
 Printed numbers
     A number printed with few digits in prose, markdown or SVG coordinates (%f) can flip its
     last digit when the value lies next to a rounding boundary. A number with a decimal point or
@@ -269,9 +276,10 @@ def compare_csv(new: bytes, old: bytes, rtol: float = RTOL, atol: float = ATOL) 
     xa = pd.DataFrame(va).apply(pd.to_numeric, errors="coerce").to_numpy(dtype=float)
     xb = pd.DataFrame(vb).apply(pd.to_numeric, errors="coerce").to_numpy(dtype=float)
     numeric = ~np.isnan(xa) & ~np.isnan(xb)
+    scale = _difference_scale(list(a.columns), va, xa, xb)
     diffs = []
     if numeric.any():
-        ok, rel = _judge(xa[numeric], xb[numeric], rtol, atol, np.zeros(numeric.sum()))
+        ok, rel = _judge(xa[numeric], xb[numeric], rtol, atol, rtol * scale[numeric])
         k = _worst(ok, rel)
         if not (ok.all() and rel[k] == 0.0):
             r, c = (int(i[k]) for i in np.nonzero(numeric))
@@ -284,6 +292,31 @@ def compare_csv(new: bytes, old: bytes, rtol: float = RTOL, atol: float = ATOL) 
             diffs.append(Difference(d.within, d.largest, d.measure,
                                     f"row {r + 1}, column {a.columns[c]!r}: {d.detail}"))
     return _merge(diffs)
+
+
+_RELATIVE = re.compile(r"(^|[._])rel_")
+_SHIFTS = ("shift", "mc_std_error")
+
+
+def _difference_scale(columns: list, cells: np.ndarray, xa: np.ndarray,
+                      xb: np.ndarray) -> np.ndarray:
+    """Per cell, the scale of the values a difference cell comes from (0: not a difference).
+
+    A column named rel_... has scale 1; so has the value of a row whose first cell (its
+    quantity or id) names a rel_... quantity. "shift" and "mc_std_error" have the scale of the
+    row's "default_value".
+    """
+    scale = np.zeros(xa.shape)
+    for j, name in enumerate(columns):
+        if _RELATIVE.search(str(name)):
+            scale[:, j] = 1.0
+        elif name in _SHIFTS and "default_value" in columns:
+            k = columns.index("default_value")
+            scale[:, j] = np.nan_to_num(np.maximum(np.abs(xa[:, k]), np.abs(xb[:, k])))
+    if "value" in columns and cells.shape[1]:
+        rel_rows = np.array([bool(_RELATIVE.search(str(c))) for c in cells[:, 0]])
+        scale[rel_rows, columns.index("value")] = 1.0
+    return scale
 
 
 def _png_array(data: bytes) -> np.ndarray:

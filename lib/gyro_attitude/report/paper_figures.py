@@ -99,7 +99,7 @@ def result_rows(result) -> list[dict]:
                 rows.append(_row(paper.result_id(fig, run.gyro, source, spec.sweep, p.x),
                                  result.final_at(p.x), "deg", cond))
         final = result.final_deg
-        i = int(np.argmax(np.abs(final)))
+        i = result.largest_abs_index()
         rows += [_row(contract.surface_name(fig, run.gyro, "max_abs_final"), abs(final[i]),
                       "deg", cond),
                  _row(contract.surface_name(fig, run.gyro, "argmax_abs_final"), result.x[i],
@@ -409,7 +409,7 @@ def what_we_see(result) -> Markdown:
                                        expl, float(e_sig)))
     else:
         final = result.final_deg
-        i = int(np.argmax(np.abs(final)))
+        i = result.largest_abs_index()
         lines.append(f"- Largest |final error| {abs(final[i]):.4g} deg at {result.x[i]:g} "
                      f"{run.spec.sweep_unit}; the simulation is within "
                      f"{np.max(np.abs(final - result.closed_form_final_deg)):.2g} deg of the "
