@@ -59,7 +59,8 @@ def test_one_definition_of_paper_conditions_and_thresholds():
 
 @pytest.mark.parametrize("pattern", [r"\.sigma_closed_form", r"three_axes\.max_ratio\"",
                                      r"\.deviation_std\"", r"\"off-paper: ", r"= \"paper\"",
-                                     r"rotation_ratio\"\)?$"])
+                                     r"rotation_ratio\"\)?$", r"f\"allan\.", r"\"budget\.",
+                                     r"f\"budget\.summary", r"\.\{[a-z_.]*choice\}="])
 def test_no_module_but_the_contract_spells_a_result_name(pattern):
     # the readers and writers of these names import them; a typed copy would drift
     hits = []
@@ -96,3 +97,15 @@ def test_three_axes_history_and_gimbal_names():
     assert contract.three_axes_gimbal_name("laser", 9.0, "max_rotation_error") == \
         "three_axes.gimbal.laser.pitch9dps.max_rotation_error"
     assert contract.three_axes_study_name("n_realisations") == "three_axes.n_realisations"
+
+
+def test_study_names_by_hand():
+    assert contract.name_ident("navigation RLG") == "navigation_rlg"
+    assert contract.name_ident("  ") == "gyro"
+    assert contract.allan_name("tactical FOG", "noise_density_readback") == \
+        "allan.tactical_fog.noise_density_readback"
+    assert contract.budget_name("MEMS", "time_to_1deg_s") == "budget.mems.time_to_1deg_s"
+    assert contract.budget_summary_name("MEMS", 2.5, "as_datasheet", "time_to_1deg_s") == \
+        "budget.summary.mems.r2p5dps.as_datasheet.time_to_1deg_s"
+    assert contract.sensitivity_name("fig06.fog.bias", "span", "range") == \
+        "fig06.fog.bias.span=range"

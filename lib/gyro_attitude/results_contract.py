@@ -3,7 +3,8 @@
 The figure notebooks and the studies write results/*.csv (quantity, value, unit[, conditions]);
 the comparison reads them back. Both sides build every name and label through this module, so
 a name is spelled in one place: the writers in gyro_attitude.report (paper_figures,
-three_axes, statistics) and the readers in comparison and discrepancies import it.
+three_axes, statistics, allan, budget, sensitivity) and the readers in comparison and
+discrepancies import it.
 
 The published ids themselves ("fig11.mems.total.m50") are the paper's: paper.result_id builds
 them from the fields of data/published.csv; the names here are the other quantities a figure
@@ -28,6 +29,12 @@ THREE_AXES_HOLDS, THREE_AXES_PARTLY
     gyro_attitude.three_axes (HOLDS_RATIO, PARTLY_RATIO) and only re-exported here.
 NOISE_STATISTICS_PREFIX, statistics_name
     The noise-statistics study's names.
+name_ident, ALLAN_PREFIX, allan_name, BUDGET_PREFIX, budget_name, budget_summary_name,
+sensitivity_name
+    The Allan read-back's, the error budgets' and the sensitivity table's names
+    ("allan.tactical_fog.noise_density_readback", "budget.mems.time_to_1deg_s",
+    "budget.summary.mems.r10dps.as_datasheet.time_to_1deg_s",
+    "fig06.fog.bias.span=range"), a gyro's name made an identifier.
 FLOAT_FORMAT, atomic_write_text, write_table, read_table, update_marked_block
     Writing and reading the files: CSV through pandas, atomically, ten significant digits.
 Reproduced, read_results, paper_values, claim_inputs
@@ -38,6 +45,7 @@ Reproduced, read_results, paper_values, claim_inputs
 from __future__ import annotations
 
 import os
+import re
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Iterable, Mapping, Sequence
@@ -55,7 +63,8 @@ __all__ = ["PAPER_CONDITIONS", "OFF_PAPER_PREFIX", "conditions_label", "RESULT_C
            "three_axes_study_name", "THREE_AXES_MAX_RATIO",
            "CLAIM_ROTATION_SOURCE", "CLAIM_ROTATION_RATE_DPS", "is_claim_rotation_ratio",
            "THREE_AXES_HOLDS", "THREE_AXES_PARTLY", "NOISE_STATISTICS_PREFIX",
-           "statistics_name", "FLOAT_FORMAT", "atomic_write_text", "write_table", "read_table",
+           "statistics_name", "name_ident", "ALLAN_PREFIX", "allan_name", "BUDGET_PREFIX",
+           "budget_name", "budget_summary_name", "sensitivity_name", "FLOAT_FORMAT", "atomic_write_text", "write_table", "read_table",
            "update_marked_block", "Reproduced", "read_results", "paper_values", "claim_inputs"]
 
 # --------------------------------------------------------------------------- conditions
@@ -177,6 +186,40 @@ def statistics_name(*parts: str, gyro: str | None = None,
     """A noise-statistics quantity: "noise_statistics.mems.std_10s", or a study-wide one."""
     head = (prefix,) + ((gyro.lower(),) if gyro is not None else ())
     return ".".join(head + tuple(parts))
+
+
+# --------------------------------------------------------------------------- study names
+
+ALLAN_PREFIX = "allan"
+BUDGET_PREFIX = "budget"
+
+
+def name_ident(name: str) -> str:
+    """A gyro's (or a datasheet file's) name in result names: lower case, anything but
+    [a-z0-9_-] as "_" ("navigation RLG" -> "navigation_rlg")."""
+    return re.sub(r"[^a-z0-9_-]+", "_", name.lower()).strip("_") or "gyro"
+
+
+def allan_name(gyro: str, what: str) -> str:
+    """An Allan read-back row of one gyro: "allan.<gyro>.<what>"."""
+    return f"{ALLAN_PREFIX}.{name_ident(gyro)}.{what}"
+
+
+def budget_name(output_name: str, what: str) -> str:
+    """An error-budget row of one gyro: "budget.<name>.<what>"."""
+    return f"{BUDGET_PREFIX}.{name_ident(output_name)}.{what}"
+
+
+def budget_summary_name(output_name: str, rate_dps: float, case: str, what: str) -> str:
+    """A budget-summary row: "budget.summary.<gyro>.r<rate>dps.<case>.<what>" (rate 2.5 as
+    "2p5")."""
+    rate = f"{rate_dps:g}".replace(".", "p")
+    return f"{BUDGET_PREFIX}.summary.{name_ident(output_name)}.r{rate}dps.{case}.{what}"
+
+
+def sensitivity_name(result_id: str, choice: str, variant_label: str) -> str:
+    """A sensitivity-table row: "<id>.<choice>=<variant label>"."""
+    return f"{result_id}.{choice}={variant_label}"
 
 
 # --------------------------------------------------------------------------- files

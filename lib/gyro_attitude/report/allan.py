@@ -38,6 +38,7 @@ from matplotlib.ticker import LogFormatter, LogLocator, NullFormatter
 
 from ..allan import (ARW_TAU_RANGE_S, BIAS_INSTABILITY_FACTOR, READ_TAU_S, TERM_UNITS,
                      TARGET_TOLERANCE, VISIBLE_SHARE, GyroCheck)
+from ..results_contract import allan_name, name_ident
 from ..tolerance import ROUNDOFF_REL, roundoff
 from .style import OKABE_ITO, PUBLISHED_STYLE, gyro_colour
 
@@ -105,9 +106,7 @@ def log_axes(ax, x: bool = True, y: bool = True) -> None:
             axis.set_minor_formatter(NullFormatter())
 
 
-def ident(name: str) -> str:
-    """A gyro's name in result names: lower case, anything but [a-z0-9_-] as "_"."""
-    return re.sub(r"[^a-z0-9_-]+", "_", name.lower()).strip("_") or "gyro"
+ident = name_ident   # a gyro's name in result names (results_contract.name_ident)
 
 
 def agreement_text(rel_diff: float) -> str:
@@ -155,10 +154,9 @@ def check_rows(checks: Iterable[GyroCheck]) -> list[dict]:
     """
     rows = []
     for c in checks:
-        p = f"allan.{ident(c.name)}"
-
-        def add(what, value, unit):
-            rows.append(dict(quantity=f"{p}.{what}", value=float(value) + 0.0, unit=unit))
+        def add(what, value, unit, name=c.name):
+            rows.append(dict(quantity=allan_name(name, what), value=float(value) + 0.0,
+                             unit=unit))
 
         add("record_duration", c.duration_s, "s")
         add("record_fs", c.options.fs_hz, "Hz")

@@ -48,7 +48,8 @@ from ..sensors import (accel_sensitivity_rps_per_ms2, bias_rps, flicker_adev_rip
                        scale_factor_error)
 from ..units import RAD
 from .allan import conditions_text as allan_conditions
-from .allan import agreement_text, draw_check, fmt, ident, log_axes
+from .allan import agreement_text, draw_check, fmt, log_axes
+from ..results_contract import budget_name, budget_summary_name
 from . import results as _results
 from .style import SOURCE_COLOURS, gyro_colour
 
@@ -85,10 +86,6 @@ def format_duration(t_s: float) -> str:
     if t_s < 86400 * 365.25 * 2:
         return f"{t_s / 86400:.3g} d"
     return f"{t_s / (86400 * 365.25):.3g} years"
-
-
-def _prefix(b: Budget) -> str:
-    return "budget." + ident(b.output_name)
 
 
 # --------------------------------------------------------------------------- one budget
@@ -129,11 +126,11 @@ def budget_rows(b: Budget) -> list[dict]:
     _simulated; inf: never, nan: not reached within the simulated span), and the envelope's
     settings and coefficients.
     """
-    p = _prefix(b)
     rows = []
 
     def add(q, v, unit):
-        rows.append(dict(quantity=f"{p}.{q}", value=float(v) + 0.0, unit=unit))
+        rows.append(dict(quantity=budget_name(b.output_name, q), value=float(v) + 0.0,
+                         unit=unit))
 
     add("rate_dps", b.rate_dps, "deg/s")
     add("accel_ms2", b.accel_ms2, "m/s^2")
@@ -497,13 +494,13 @@ def summary_rows(rows: Sequence[SummaryRow]) -> list[dict]:
     """The summary as result rows: budget.summary.<gyro>.<r10dps>.<case>.<column>."""
     out = []
     for r in rows:
-        rate = fmt(r.rate_dps, "g").replace(".", "p")
-        p = f"budget.summary.{ident(r.output_name)}.r{rate}dps.{r.bias_case}"
+        def name(what, r=r):
+            return budget_summary_name(r.output_name, r.rate_dps, r.bias_case, what)
         for x, t in zip(r.thresholds_deg, r.time_to_s):
-            out.append(dict(quantity=f"{p}.time_to_{threshold_label(x)}_s", value=float(t),
+            out.append(dict(quantity=name(f"time_to_{threshold_label(x)}_s"), value=float(t),
                             unit="s"))
         for x, e in zip(r.at_s, r.error_at_deg):
-            out.append(dict(quantity=f"{p}.error_at_{horizon_label(x)}_deg",
+            out.append(dict(quantity=name(f"error_at_{horizon_label(x)}_deg"),
                             value=float(e) + 0.0, unit="deg"))
     return out
 

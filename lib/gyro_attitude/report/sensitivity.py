@@ -66,6 +66,7 @@ from matplotlib.figure import Figure
 from matplotlib.patches import Rectangle
 
 from .. import paper
+from ..results_contract import sensitivity_name
 from ..experiment import SimOptions
 from ..sensitivity import (CLOSED_FORM, EFFECT, INDEPENDENT, NEGLIGIBLE_ABS_DEG, NO_EFFECT,
                            NOISE_SPREAD, PAIRED, ROBUST_REL, SIMULATED, SPREAD, UNCHANGED,
@@ -109,7 +110,7 @@ def variant_label(choice: str, variant: Any) -> str:
 
 def quantity(row: SensitivityRow) -> str:
     """The row's key, "<id>.<choice>=<variant label>"."""
-    return f"{row.id}.{row.choice}={variant_label(row.choice, row.variant)}"
+    return sensitivity_name(row.id, row.choice, variant_label(row.choice, row.variant))
 
 
 def table_rows(result: SensitivityResult) -> list[dict]:
