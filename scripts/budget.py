@@ -52,7 +52,7 @@ def check_gyros(items: list[str]) -> list[str]:
 
     Raises SystemExit(2) with a one-line message for a missing file or an unknown name.
     """
-    from gyro_attitude.sensors import resolve_gyro
+    from gyro_attitude.gyros import resolve_gyro
     out = []
     for g in items:
         path = Path(g)

@@ -21,7 +21,8 @@ from numpy.testing import assert_allclose
 from gyro_attitude import allan
 from gyro_attitude.experiment import SimOptions
 from gyro_attitude.report import allan as report_allan
-from gyro_attitude.sensors import Conventions, ErrorSources, get_gyro, resolve_gyro
+from gyro_attitude.gyros import resolve_gyro
+from gyro_attitude.sensors import Conventions, ErrorSources, get_gyro
 
 DURATION_S = 200.0
 FS_HZ = 100.0

@@ -18,7 +18,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from gyro_attitude import budget, closed_form, sensors
+from gyro_attitude import budget, closed_form, gyros, sensors
 from gyro_attitude.experiment import SimOptions
 from gyro_attitude.report import budget as report_budget
 from gyro_attitude.report import results
@@ -110,7 +110,7 @@ def test_random_std_matches_closed_form(fixture, request):
 
 def test_new_sources_in_the_budget(tactical):
     b = tactical
-    spec = sensors.resolve_gyro("tactical_fog")
+    spec = gyros.resolve_gyro("tactical_fog")
     t = np.array(HORIZONS)
     assert b.random_present == ("noise", "rate_random_walk", "bias_instability")
     # the rate random walk: K t^1.5 / sqrt(3); the model's discrete sum of n = t fs samples
@@ -139,7 +139,7 @@ def test_new_sources_in_the_budget(tactical):
 
 def test_crossing_time_accounts_for_the_new_sources(tactical):
     # the same gyro without its rate random walk and bias instability reaches 1 deg later
-    spec = sensors.resolve_gyro("tactical_fog")
+    spec = gyros.resolve_gyro("tactical_fog")
     plain = dataclasses.replace(spec, rate_random_walk_dps_per_rts=0.0, bias_instability_dps=0.0)
     t_plain = budget.crossing_time_s(plain, 10.0, 10.0, budget.THRESHOLDS_DEG, options=OPTS)
     assert np.all(tactical.time_to_s < t_plain)
@@ -381,7 +381,7 @@ def test_parse_gyros_and_output_names(tmp_path):
 # --------------------------------------------------------------------------- datasheets
 
 def test_example_datasheet():
-    spec = sensors.load_spec(budget.example_gyro_path())
+    spec = gyros.load_spec(budget.example_gyro_path())
     assert spec.name == "example_tactical"
     b_dph = sensors.bias_rps(spec) * 180 / math.pi * 3600
     assert b_dph == pytest.approx(1.0, rel=0.01)                # 1 deg/h
@@ -509,14 +509,14 @@ def test_white_noise_batch_in_pieces_is_bit_identical(monkeypatch):
     np.testing.assert_array_equal(t_pieces, t_whole)
     np.testing.assert_array_equal(pieces, whole)
     assert budget._white_noise_only(spec, budget._RANDOM_ALL)
-    assert not budget._white_noise_only(sensors.resolve_gyro("tactical_fog"), budget._RANDOM_ALL)
+    assert not budget._white_noise_only(gyros.resolve_gyro("tactical_fog"), budget._RANDOM_ALL)
 
 
 @pytest.mark.parametrize("gyro", ["MEMS", "FOG", "tactical_fog", "consumer_mems"])
 def test_crossing_refinement_matches_brent(gyro):
     # an independent root finder (scipy's Brent) on the same closed-form envelope
     from scipy.optimize import brentq
-    spec = sensors.resolve_gyro(gyro)
+    spec = gyros.resolve_gyro(gyro)
     times = budget.crossing_time_s(spec, 10.0, 10.0, budget.THRESHOLDS_DEG, options=OPTS)
     for thr, t in zip(budget.THRESHOLDS_DEG, times):
         def f(x):
@@ -531,7 +531,7 @@ def test_bias_instability_closed_form_is_exactly_zero_without_one():
     t = np.array([0.0, 1.0, 10.0, 3600.0, 1e12])
     e = budget.closed_form_errors("MEMS", 10.0, 10.0, t, OPTS)
     assert np.all(e["bias_instability"] == 0.0)
-    spec = sensors.resolve_gyro("tactical_fog")
+    spec = gyros.resolve_gyro("tactical_fog")
     e = budget.closed_form_errors(spec, 10.0, 10.0, t, OPTS)
     np.testing.assert_array_equal(e["bias_instability"], closed_form.bias_instability_angle_std_deg(
         spec, t, OPTS.fs_hz, OPTS.conventions) + 0.0)

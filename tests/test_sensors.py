@@ -8,9 +8,10 @@ import pytest
 from numpy.testing import assert_allclose, assert_array_equal
 from scipy import signal, stats
 
-from gyro_attitude import sensors
+from gyro_attitude import gyros, sensors
+from gyro_attitude.gyros import load_spec
 from gyro_attitude.sensors import (FIELD_NAMES, NOISE_CONVENTIONS, Conventions, ErrorSources,
-                                   get_gyro, load_spec, load_table1, measure, noise_sigma_rps,
+                                   get_gyro, load_table1, measure, noise_sigma_rps,
                                    spec_from_dict)
 
 DEG = np.pi / 180
@@ -163,7 +164,7 @@ def test_load_spec(tmp_path):
     spec = load_spec(p)
     assert spec.name == "my_gyro"                                 # the file stem by default
     assert_array_equal([getattr(spec, f) for f in FIELD_NAMES], TABLE1["MEMS"])
-    assert sensors.resolve_gyro(str(p)) == spec
+    assert gyros.resolve_gyro(str(p)) == spec
     p.write_text(json.dumps({**fields, "name": "named"}))
     assert load_spec(p).name == "named"
 

@@ -42,7 +42,7 @@ FIELD_NAMES, OPTIONAL_FIELD_NAMES
 TABLE1_CSV, GYRO_NAMES, load_table1, get_gyro, spec_from_dict
     Table 1 shipped as data; built-in gyros by name; a custom gyro (paper Fig. 2) from a dict
     with the same fields. Files, shipped datasheets and printed units: gyros.py (load_spec,
-    resolve_gyro; still importable from here, forwarded).
+    resolve_gyro), which imports this module; this module imports neither it nor datasheet.py.
 MAX_RANGE_DPS
     The largest measurement range accepted (implausible values are refused, by field).
 ErrorSources
@@ -428,18 +428,6 @@ def get_gyro(name: str) -> GyroSpec:
         if isinstance(name, str) and key.lower() == name.lower():
             return spec
     raise ValueError(f"gyro: unknown gyro {name!r}; allowed: {', '.join(table)}")
-
-
-# Moved to gyros.py (which alone imports both this module and datasheet.py); forwarded here,
-# imported only when called, for the modules that still import them from sensors.
-_MOVED_TO_GYROS = ("read_gyro_json", "load_spec", "resolve_gyro")
-
-
-def __getattr__(name: str):
-    if name in _MOVED_TO_GYROS:
-        from . import gyros
-        return getattr(gyros, name)
-    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 
 # --------------------------------------------------------------------------- parameters in SI

@@ -28,7 +28,7 @@ import numpy as np
 from ..experiment import SimOptions
 from ..results_contract import NOISE_STATISTICS_PREFIX, statistics_name
 from .. import paper
-from ..sensors import resolve_gyro
+from ..gyros import resolve_gyro
 from ..statistics import CHANNEL_NAMES, NoiseStudy
 from .style import fixed_layout, gyro_colour
 
