@@ -245,3 +245,33 @@ def test_differences_are_compared_on_the_scale_of_what_they_differ():
     ordinary = b"quantity,value,unit\nallan.mems.noise_density_rel_error,0.0002349318698,1\n" \
                b"allan.mems.adev_1s,0.0002349314637,deg/s\n"
     assert not compare_csv(ordinary, old).within
+
+
+def test_structural_changes_are_moves_and_are_named():
+    # every way a file can change shape is beyond the tolerance, with a detail saying where
+    h = b"quantity,value,unit\n"
+    row = b"a,1.5,deg\n"
+    cases = [
+        (compare_csv(b"quantity,value\na,1.5\n", h + row), "columns"),
+        (compare_csv(h + row + row, h + row), "shape"),
+        (compare_csv(b"\xff\xfe\x00", h + row), "unreadable"),
+        (compare_png(b"not a png", _committed("figures/fig13.png")), "unreadable"),
+        (compare_notebook(b"{", b"{}"), "unreadable"),
+        (compare_notebook(b'{"a": 1}', b'{"b": 1}'), "keys"),
+        (compare_notebook(b'{"a": [1, 2]}', b'{"a": [1]}'), "items"),
+        (compare_notebook(b'{"a": "1"}', b'{"a": 1}'), "->"),
+        (compare_notebook(b'{"a": true}', b'{"a": false}'), "->"),
+        (compare_text("a b", "a b c"), "text differs"),
+    ]
+    for d, word in cases:
+        assert not d.within and word in d.detail, (d, word)
+    # a resized picture is a move, whatever its pixels
+    img = Image.open(io.BytesIO(_committed("figures/fig13.png")))
+    buf = io.BytesIO()
+    img.resize((img.width // 2, img.height // 2)).save(buf, format="png")
+    d = compare_png(buf.getvalue(), _committed("figures/fig13.png"))
+    assert not d.within and "size" in d.detail
+    # a float in a notebook's JSON by value; the same bytes are the same
+    assert compare_notebook(b'{"a": 1.0000000001}', b'{"a": 1.0}').within
+    assert compare_output("x.md", b"c = 0.40058", b"c = 0.40058").within
+    assert tolerance.Difference(True).told() == "identical"
