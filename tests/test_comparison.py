@@ -32,9 +32,16 @@ H4 = cmp.hypothesis("H4 roll axis only + H3")
 ROLL_ONLY = Conventions(span="range", disturbed_axes=(0,))
 
 
-def _num(id_="x", gyro="MEMS", source="scale_factor", rate=50.0, accel=0.0, value=-2.0,
-         low=-2.5, high=-1.5, t=10.0):
-    return cmp.Number(id_, gyro, source, rate, accel, t, value, low, high)
+def _num(id_, figure, rate, printed, source):
+    """A constructed number on a rate surface's experiment (Fig. 14: a_r = 0, Fig. 11: 10 m/s^2),
+    its interval from its printed digits."""
+    return paper.Published.constructed(id_, figure, "MEMS", source, printed, x=rate)
+
+
+def _printed(v, digits=7):
+    """v printed to a number of significant digits, as the paper prints: "-3.980000·10^-6"."""
+    mant, exp = f"{v:.{digits - 1}e}".split("e")
+    return f"{mant}·10^{int(exp)}"
 
 
 # --------------------------------------------------------------------------- the numbers
@@ -125,11 +132,13 @@ def test_noise_duplicate_rule():
 
 
 def test_evidence_on_constructed_numbers():
-    p = _num("s.p50", rate=50.0, value=-2.0, low=-2.5, high=-1.5)
-    m = _num("s.m50", rate=-50.0, value=2.0, low=1.5, high=2.5)
-    tot = _num("t.p50", source="all", rate=50.0, accel=10.0, value=-2.0, low=-2.05, high=-1.95)
-    noisy = _num("t.m50", source="all", rate=-50.0, accel=10.0, value=0.03, low=0.025,
-                 high=0.035)
+    p = _num("s.p50", "fig14", 50.0, "-2", "scale_factor")          # digits -2.5 .. -1.5
+    m = _num("s.m50", "fig14", -50.0, "2", "scale_factor")          # 1.5 .. 2.5
+    tot = _num("t.p50", "fig11", 50.0, "-2.0", "all")               # -2.05 .. -1.95
+    noisy = _num("t.m50", "fig11", -50.0, "0.03", "all")            # 0.025 .. 0.035
+    assert_allclose([p.interval, m.interval, tot.interval, noisy.interval],
+                    [(-2.5, -1.5), (1.5, 2.5), (-2.05, -1.95), (0.025, 0.035)], rtol=1e-12)
+    assert (tot.rate_dps, tot.accel_ms2, m.rate_dps, m.accel_ms2) == (50.0, 10.0, -50.0, 0.0)
     nums = [p, m, tot, noisy]
     partners = cmp.duplicate_partners(nums)
     assert partners["s.m50"] == [("s.p50", "mirror")]
@@ -169,13 +178,13 @@ def test_evidence_of_the_papers_numbers_under_the_explanation():
 # --------------------------------------------------------------------------- the fit
 
 def _synthetic(conv, c_true, ids=None):
-    """The paper's experiments with values = closed form at c_true, printed to 7 digits."""
+    """The paper's experiments with values = closed form at c_true (kept exact), printed to 7
+    significant digits (their intervals)."""
     out = {}
     for i, n in cmp.paper_numbers().items():
         if ids is None or i in ids:
             v = cmp.model_deg(n, conv, c_true)
-            half = 5e-7 * abs(v)
-            out[i] = replace(n, value=v, low=v - half, high=v + half)
+            out[i] = replace(n, value=v, printed=_printed(v))
     return out
 
 

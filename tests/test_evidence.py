@@ -2,7 +2,7 @@
 the claims in three set-ups, and the headline built on them, against hand-computed values."""
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 import pytest
@@ -11,10 +11,16 @@ from scipy.stats import chi2
 
 from gyro_attitude import comparison as cmp
 from gyro_attitude import evidence as E
+from gyro_attitude import paper
 from gyro_attitude import results_contract as contract
 
 H4 = cmp.hypothesis("H4 roll axis only + H3")
 PERTURB = 1e-12
+
+
+def _noisy(id_, rate, value):
+    """A constructed noisy MEMS total on Fig. 11's experiment (noise_levels reads no digits)."""
+    return paper.Published.constructed(id_, "fig11", "MEMS", "all", value=value, x=rate)
 
 
 @pytest.fixture(scope="module")
@@ -100,14 +106,13 @@ def test_group_verdict_by_hand():
 def test_noise_level_shown_by_hand():
     # two numbers 0.1 and 0.2 sigma from the noise-free value: 95 % bound of the scale
     # sqrt((0.01 + 0.04) / chi2_0.05(2)), chi2_0.05(2) = -2 ln 0.95 = 0.102587
-    nums = {"a": cmp.Number("a", "G", "all", 50, 0, 10, 1.1, 1.0, 1.2),
-            "b": cmp.Number("b", "G", "all", -50, 0, 10, -0.8, -0.9, -0.7)}
-    lev = E.noise_levels(nums, {"a": 1.0, "b": -1.0}, {"a": 1.0, "b": 1.0})["G"]
+    nums = {"a": _noisy("a", 50, 1.1), "b": _noisy("b", -50, -0.8)}
+    lev = E.noise_levels(nums, {"a": 1.0, "b": -1.0}, {"a": 1.0, "b": 1.0})["MEMS"]
     assert_allclose(chi2.ppf(0.05, 2), -2 * math.log(0.95), rtol=1e-12)
     assert_allclose(lev.shown_factor, math.sqrt(0.05 / (-2 * math.log(0.95))), rtol=1e-12)
     assert lev.source == "shown" and lev.applied_factor == lev.shown_factor
     # far residuals: the closed form applies
-    lev = E.noise_levels(nums, {"a": 0.0, "b": 0.0}, {"a": 0.1, "b": 0.1})["G"]
+    lev = E.noise_levels(nums, {"a": 0.0, "b": 0.0}, {"a": 0.1, "b": 0.1})["MEMS"]
     assert lev.source == "N sqrt(t)" and lev.applied_factor == 1.0
 
 
@@ -180,8 +185,7 @@ def test_group_verdicts_of_the_paper(t):
 def test_perturbed_published_values_keep_every_verdict(ev, t):
     # every published value nudged by 1e-12 relative: no verdict, tie or group moves
     for sign in (1, -1):
-        nums = {i: cmp.Number(n.id, n.gyro, n.source, n.rate_dps, n.accel_ms2, n.t_s,
-                              n.value * (1 + sign * PERTURB), n.low, n.high)
+        nums = {i: replace(n, value=n.value * (1 + sign * PERTURB))     # same printed digits
                 for i, n in ev.numbers.items()}
         ev2 = cmp.evaluate_hypothesis(H4, nums)
         t2 = E.tests(ev2)
@@ -251,13 +255,11 @@ def test_claim_values_in_three_setups(ev, t):
 def test_noise_level_source_does_not_flip_at_one(f):
     # residuals whose 95 % bound is exactly 1 closed-form sigma: z^2 + z^2 = chi2_0.05(2)
     z = math.sqrt(chi2.ppf(0.05, 2) / 2)
-    nums = {k: cmp.Number(k, "G", "all", r, 0, 10, 1.0 + z * f, 0.9, 1.2)
-            for k, r in (("a", 50), ("b", -50))}
-    base = {k: cmp.Number(k, "G", "all", r, 0, 10, 1.0 + z, 0.9, 1.2) for k, r in
-            (("a", 50), ("b", -50))}
+    nums = {k: _noisy(k, r, 1.0 + z * f) for k, r in (("a", 50), ("b", -50))}
+    base = {k: _noisy(k, r, 1.0 + z) for k, r in (("a", 50), ("b", -50))}
     one = {"a": 1.0, "b": 1.0}
-    got = E.noise_levels(nums, one, one)["G"]
-    assert got.source == E.noise_levels(base, one, one)["G"].source == "N sqrt(t)"
+    got = E.noise_levels(nums, one, one)["MEMS"]
+    assert got.source == E.noise_levels(base, one, one)["MEMS"].source == "N sqrt(t)"
     assert_allclose(got.shown_factor, 1.0, rtol=1e-11)
 
 

@@ -160,6 +160,36 @@ def test_printed_bad_input(bad):
         paper.parse_printed(bad)
 
 
+def test_half_width_is_half_the_printed_interval():
+    # typed by hand: half a unit of the last printed digit
+    for i, half in (("fig08.mems.scale", 0.05), ("fig14.mems.scale.m50", 0.5),
+                    ("fig06.fog.bias", 5e-4), ("fig07.laser.bias", 5e-9),
+                    ("fig11.mems.total.p50", 5e-5)):
+        assert_allclose(NUMS[i].half_width, half, rtol=1e-9, err_msg=i)
+
+
+def test_constructed_number_on_a_figures_experiment():
+    n = paper.Published.constructed("t", "fig11", "MEMS", "all", "-2.0", x=-50)
+    assert (n.rate_dps, n.accel_ms2, n.t_s, n.value, n.unit) == (-50.0, 10.0, 10.0, -2.0, "deg")
+    assert_allclose(n.interval, (-2.05, -1.95), rtol=1e-12)
+    assert_allclose(n.half_width, 0.05, rtol=1e-12)
+    n = paper.Published.constructed("s", "fig06", "FOG", "noise")
+    assert (n.rate_dps, n.accel_ms2, n.t_s) == (0.0, 10.0, 10.0) and np.isnan(n.value)
+    assert n.sources.noise and not n.sources.bias
+    with pytest.raises(ValueError, match="printed"):
+        n.interval
+    with pytest.raises(ValueError, match="gyro"):
+        paper.Published.constructed("s", "fig06", "MEMS", "noise")
+    with pytest.raises(ValueError, match="source"):
+        paper.Published.constructed("s", "fig14", "MEMS", "all", x=50)
+    with pytest.raises(ValueError, match="x"):
+        paper.Published.constructed("s", "fig14", "MEMS", "scale_factor")
+    with pytest.raises(ValueError, match="x"):
+        paper.Published.constructed("s", "fig06", "FOG", "noise", x=50)
+    with pytest.raises(ValueError, match="figure"):
+        paper.Published.constructed("s", "fig04", "FOG", "noise")
+
+
 # --------------------------------------------------------------------------- a run
 
 def test_figure_run_defaults_are_the_papers():

@@ -34,8 +34,9 @@ import numpy as np
 from . import hypotheses, paper, rules
 from . import results_contract as contract
 from .hypotheses import *  # noqa: F401,F403  (re-exported: comparison.X names every part)
-from .hypotheses import _FS_HZ, Explanation, Number, evaluate_hypothesis, explanation, \
-    model_deg, model_noise_sigma_deg
+from .hypotheses import _FS_HZ, Explanation, evaluate_hypothesis, explanation, model_deg, \
+    model_noise_sigma_deg
+from .paper import Published
 from .rules import *  # noqa: F401,F403
 from .rules import (COMPARABLE_ORDERS, ORDERS_TOL, THREE_AXES_HOLDS, THREE_AXES_PARTLY,
                     _le, in_digits, status_of, within_rel_tol)
@@ -190,7 +191,7 @@ class TableRow:
 
     Attributes
     ----------
-    number : Number
+    number : paper.Published
     reproduced : float or None
         The figure notebook's value under the paper's conditions (None: not run so).
     face_deterministic, face_sigma : float
@@ -203,7 +204,7 @@ class TableRow:
     status : str
     """
 
-    number: Number
+    number: Published
     reproduced: float | None
     face_deterministic: float
     face_sigma: float

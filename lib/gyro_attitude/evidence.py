@@ -118,7 +118,7 @@ class NoiseLevel:
     source: str
 
 
-def noise_levels(numbers: Mapping[str, "cmp.Number"], explained: Mapping[str, float],
+def noise_levels(numbers: Mapping[str, "paper.Published"], explained: Mapping[str, float],
                  sigma: Mapping[str, float]) -> dict[str, NoiseLevel]:
     """The noise level each gyro's noisy numbers show (module docstring, "noise level")."""
     out = {}
@@ -359,7 +359,7 @@ class Tests:
         return next(g for g in self.groups if id_ in g.ids)
 
 
-def _contributions(n: "cmp.Number", conv, c: float) -> dict[str, float]:
+def _contributions(n: "paper.Published", conv, c: float) -> dict[str, float]:
     src = n.sources
     return {t: cmp.model_deg(replace(n, source=t), conv, c) for t in TERMS if getattr(src, t)}
 
@@ -551,8 +551,7 @@ def claim_values(face: Mapping[str, float], ev: "cmp.Evaluation", tests_: Tests
             name = contract.sigma_name(paper.result_id(f.figure, g, "noise"))
             if name not in face:
                 continue
-            num = cmp.Number(name, g, "noise", f.rate_dps, f.accel_ms2, f.duration_s,
-                             math.nan, math.nan, math.nan)
+            num = paper.Published.constructed(name, f.figure, g, "noise")
             sig = cmp.model_noise_sigma_deg(num, conv, c)
             lev = tests_.noise.get(g)
             expl[name] = sig

@@ -18,8 +18,9 @@ API
 ---
 CHOICE_CRITERION
     The rule that chooses an explanation.
-Number, paper_numbers, BIAS_IDS, SCALE_IDS
-    A published number as the comparison needs it (conditions, value, printed interval).
+paper_numbers, BIAS_IDS, SCALE_IDS
+    The published numbers the comparison tests (paper.Published: conditions, value, printed
+    interval and its half width), and the ids of the bias and the scale-factor ones.
 model_deg, model_noise_sigma_deg
     Its closed-form noise-free value and noise std under conventions and a time scale c.
 Fit, own_time_scale, fit_time_scale
@@ -47,10 +48,11 @@ import numpy as np
 from . import closed_form, paper
 from ._validate import check_positive
 from .experiment import SimOptions
+from .paper import Published
 from .rules import REL_TOL, _le, classify_evidence, in_digits, within_rel_tol
 from .sensors import Conventions, ErrorSources, GyroSpec, get_gyro
 
-__all__ = ["CHOICE_CRITERION", "Number", "paper_numbers", "BIAS_IDS", "SCALE_IDS", "model_deg",
+__all__ = ["CHOICE_CRITERION", "paper_numbers", "BIAS_IDS", "SCALE_IDS", "model_deg",
            "model_noise_sigma_deg", "Fit", "own_time_scale", "fit_time_scale", "Hypothesis",
            "HYPOTHESES", "hypothesis", "Evaluation", "evaluate_hypothesis", "evaluations",
            "LeaveOneOut", "leave_one_out", "CrossFit", "cross_validation", "Choice",
@@ -67,64 +69,14 @@ _LOO_TIE_RTOL = 1e-9       # leave-one-out errors closer than this tie
 
 # --------------------------------------------------------------------------- numbers
 
-@dataclass(frozen=True)
-class Number:
-    """One published number, as the comparison uses it.
-
-    Attributes
-    ----------
-    id : str
-    gyro : str
-        Table 1 name.
-    source : str
-        paper.SOURCE_TAGS key ("bias", "accel", "scale_factor", "all").
-    rate_dps, accel_ms2 : float
-        The experiment's constant roll rate and acceleration.
-    t_s : float
-        Read time.
-    value : float
-        The published value, deg.
-    low, high : float
-        The interval its printed digits allow (paper.printed_interval), deg.
-    """
-
-    id: str
-    gyro: str
-    source: str
-    rate_dps: float
-    accel_ms2: float
-    t_s: float
-    value: float
-    low: float
-    high: float
-
-    @property
-    def sources(self) -> ErrorSources:
-        """The error sources on in the experiment."""
-        return ErrorSources() if self.source == "all" else ErrorSources.only(self.source)
-
-    @property
-    def interval(self) -> tuple[float, float]:
-        return (self.low, self.high)
-
-    @property
-    def half_width(self) -> float:
-        """Half the printed-digits interval: the rounding allowance of the value, deg."""
-        return (self.high - self.low) / 2
-
-
 @lru_cache(maxsize=1)
 def _paper_numbers() -> tuple:
-    out = []
-    for p in paper.published().values():
-        low, high = p.interval
-        out.append(Number(p.id, p.gyro, p.source, float(p.rate_dps), float(p.accel_ms2),
-                          float(p.t_s), float(p.value), low, high))
-    return tuple(out)
+    return tuple(paper.published().values())
 
 
-def paper_numbers() -> dict[str, Number]:
-    """Every number the paper quotes, keyed by id, in data/published.csv order."""
+def paper_numbers() -> dict[str, Published]:
+    """Every number the paper quotes (paper.Published), keyed by id, in data/published.csv
+    order."""
     return {n.id: n for n in _paper_numbers()}
 
 
@@ -132,7 +84,7 @@ BIAS_IDS = tuple(n.id for n in _paper_numbers() if n.source == "bias")
 SCALE_IDS = tuple(n.id for n in _paper_numbers() if n.source == "scale_factor")
 
 
-def _as_numbers(numbers) -> dict[str, Number]:
+def _as_numbers(numbers) -> dict[str, Published]:
     if numbers is None:
         return paper_numbers()
     if isinstance(numbers, Mapping):
@@ -145,7 +97,7 @@ def _spec(name: str) -> GyroSpec:
     return get_gyro(name)
 
 
-def model_deg(number: Number, conventions: Conventions = Conventions(),
+def model_deg(number: Published, conventions: Conventions = Conventions(),
               time_scale: float = 1.0) -> float:
     """Exact noise-free roll error of a number's experiment read at time_scale x t_s, deg
     (paper.noise_free_roll_deg)."""
@@ -153,7 +105,7 @@ def model_deg(number: Number, conventions: Conventions = Conventions(),
                                      time_scale * number.t_s, number.sources, conventions)
 
 
-def model_noise_sigma_deg(number: Number, conventions: Conventions = Conventions(),
+def model_noise_sigma_deg(number: Published, conventions: Conventions = Conventions(),
                           time_scale: float = 1.0, fs_hz: float = _FS_HZ) -> float:
     """Closed-form noise std of a number's roll error at time_scale x t_s, deg (0 if off)."""
     if not number.sources.noise:
@@ -201,7 +153,7 @@ def _log_ratio(value: float, m: float) -> float:
     return math.log(value / m)
 
 
-def own_time_scale(number: Number, conventions: Conventions = Conventions()) -> float:
+def own_time_scale(number: Published, conventions: Conventions = Conventions()) -> float:
     """The c that makes one number's closed form equal its published value.
 
     Solves model_deg(number, conventions, c) = number.value in log c (_solve_log; exact in one
@@ -258,7 +210,7 @@ def _consensus(own: Mapping[str, float]) -> tuple:
     return best
 
 
-def _ls_time_scale(nums: Sequence[Number], conventions: Conventions, start: float) -> float:
+def _ls_time_scale(nums: Sequence[Published], conventions: Conventions, start: float) -> float:
     def g(x):
         c = math.exp(x)
         return sum(_log_ratio(n.value, model_deg(n, conventions, c)) for n in nums) / len(nums)
@@ -279,7 +231,7 @@ def fit_time_scale(numbers, conventions: Conventions = Conventions(),
 
     Parameters
     ----------
-    numbers : mapping id -> Number, or sequence of Number
+    numbers : mapping id -> Published, or sequence of Published
     conventions : Conventions
     own : mapping id -> float, optional
         Precomputed own_time_scale values (saves their computation).
@@ -365,7 +317,7 @@ class Evaluation:
         The fit of c on the hypothesis' train numbers (None without a free factor).
     time_scale : float
         c (1 without a free factor).
-    numbers : dict id -> Number
+    numbers : dict id -> Published
     explained, noise_sigma : dict id -> float
         Noise-free value and noise std at c x t_s under the hypothesis, deg.
     role : dict id -> str
@@ -467,7 +419,7 @@ def evaluate_hypothesis(h: Hypothesis, numbers=None, fs_hz: float = _FS_HZ) -> E
     Parameters
     ----------
     h : Hypothesis
-    numbers : mapping id -> Number or sequence of Number, optional
+    numbers : mapping id -> Published or sequence of Published, optional
         Constructed numbers (tests); default paper_numbers().
     fs_hz : float
         Sample rate of the noise sigma, Hz.
@@ -601,7 +553,7 @@ def cross_validation(ev: Evaluation, groups: Sequence[str] = ("bias", "scale_fac
         Its conventions and evidence are used. Without a free factor the list is empty and
         the leave-one-out is the plain prediction at c = 1.
     groups : pair of str
-        Sources (Number.source) of the two groups.
+        Sources (Published.source) of the two groups.
 
     Returns
     -------

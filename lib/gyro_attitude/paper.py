@@ -20,7 +20,8 @@ SOURCE_TAGS
 FigureSpec, figures, figure
     The conditions of each figure.
 Published, published, published_for_figure, Claim, claims
-    The quoted numbers (with their rounding intervals) and qualitative claims.
+    The quoted numbers (with their rounding intervals and half widths) and qualitative claims;
+    Published.constructed: a number on a figure's experiment that the paper does not quote.
 result_id, figure_quantity
     The id of a reproduced number; of a figure's other quantities.
 parse_printed, printed_interval
@@ -276,10 +277,12 @@ class Published:
     t_s : float
         When the value is read.
     printed : str
-        As printed in the paper.
+        As printed in the paper ("" for a constructed number without printed digits).
     value : float
+        NaN for a constructed number without a value.
     unit : str
     sentence : str
+        The paper's sentence ("" for a constructed number, see Published.constructed).
     """
 
     id: str
@@ -317,8 +320,64 @@ class Published:
 
     @property
     def interval(self) -> tuple[float, float]:
-        """(low, high) allowed by the printed digits (printed_interval)."""
+        """(low, high) allowed by the printed digits (printed_interval).
+
+        ValueError for a number without printed digits (constructed with printed="").
+        """
+        if not self.printed:
+            raise ValueError(f"printed: {self.id} has no printed digits, so no interval")
         return printed_interval(self.printed)
+
+    @property
+    def half_width(self) -> float:
+        """Half the printed-digits interval: the rounding allowance of the value."""
+        low, high = self.interval
+        return (high - low) / 2
+
+    @classmethod
+    def constructed(cls, id_: str, figure_name: str, gyro: str, source: str,
+                    printed: str = "", value: float | None = None, x: float | None = None,
+                    t_s: float | None = None) -> "Published":
+        """A number the paper does not quote, on the experiment of one of its figures.
+
+        For a quantity the paper prints no value of (a breakdown's noise sigma) and for
+        constructed numbers whose answer is known (tests). Its conditions are the figure's,
+        read through the same properties as a quoted number's; unit "deg", no sentence.
+
+        Parameters
+        ----------
+        id_ : str
+        figure_name : str
+            The figure whose experiment it is ("fig05" ...).
+        gyro : str
+            One of the figure's gyros.
+        source : str
+            One of the figure's panels (a key of SOURCE_TAGS).
+        printed : str, optional
+            Digits as printed ("-0.4"), giving the interval; "" (default): none.
+        value : float, optional
+            Default parse_printed(printed), or NaN without printed digits.
+        x : float, optional
+            The swept value; required on a surface, not allowed elsewhere.
+        t_s : float, optional
+            Read time; default the figure's duration.
+        """
+        spec = figure(figure_name)
+        if gyro not in spec.gyros:
+            raise ValueError(f"gyro: must be one of {', '.join(spec.gyros)} on {figure_name}, "
+                             f"got {gyro!r}")
+        if source not in spec.panels:
+            raise ValueError(f"source: must be one of {', '.join(spec.panels)} on "
+                             f"{figure_name}, got {source!r}")
+        if (spec.sweep is None) != (x is None):
+            raise ValueError(f"x: {figure_name} " + (f"sweeps {spec.sweep}; give the swept value"
+                             if spec.sweep else "has no swept variable; give none"))
+        if value is None:
+            value = parse_printed(printed) if printed else float("nan")
+        return cls(id=id_, figure=figure_name, gyro=gyro, source=source,
+                   x=None if x is None else float(x),
+                   t_s=spec.duration_s if t_s is None else float(t_s), printed=printed,
+                   value=float(value), unit="deg", sentence="")
 
 
 @dataclass(frozen=True)

@@ -185,7 +185,7 @@ def classify_evidence(numbers, model: Mapping[str, float],
 
     Parameters
     ----------
-    numbers : mapping id -> Number, or sequence of Number
+    numbers : mapping id -> paper.Published, or sequence of paper.Published
         Published values and printed intervals.
     model : mapping id -> float
         The deterministic value under the explanation, deg.

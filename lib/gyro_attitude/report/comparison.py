@@ -189,7 +189,7 @@ def row_notes(rows: Sequence[cmp.TableRow], expl: cmp.Explanation,
             parts.append(f"face value is {_g(1 / r.ratio, 3)}x the paper")
         ratio = r.explained_ratio
         digits = (f"{'inside' if r.in_digits else 'outside'} the printed digits "
-                  f"[{r.number.low:g}, {r.number.high:g}]")
+                  f"[{r.number.interval[0]:g}, {r.number.interval[1]:g}]")
         if r.evidence == "noise-dominated":
             shown = (tests is not None and i in tests.numbers
                      and tests.numbers[i].noise_source == "shown")
@@ -435,7 +435,7 @@ def table_frame(rows: Sequence[cmp.TableRow], notes: Mapping[str, str],
         out.append(dict(
             id=r.id, figure=p.figure, gyro=n.gyro, source=n.source, rate_dps=n.rate_dps,
             accel_ms2=n.accel_ms2, t_s=n.t_s, unit=p.unit, printed=p.printed,
-            published=n.value, published_low=n.low, published_high=n.high,
+            published=n.value, published_low=n.interval[0], published_high=n.interval[1],
             reproduced=r.reproduced, conditions=conditions.get(r.id), ratio=r.ratio,
             explained=r.explained, explained_ratio=r.explained_ratio,
             explained_sigma=r.explained_sigma, explained_in_digits=r.in_digits,
