@@ -252,7 +252,7 @@ def test_record_for_white_noise_and_rate_random_walk():
     assert duration * fs <= 2_000_000
     tol = allan.predicted_tolerances(spec, duration, fs)["rate_random_walk"]
     assert tol <= allan.TARGET_TOLERANCE
-    half, fs_half = duration / 2, min(100.0, 2e6 / (duration / 2))
+    half = duration / 2
     assert allan.predicted_tolerances(spec, half, 100.0 if half * 100 <= 2e6 else fs)[
         "rate_random_walk"] > allan.TARGET_TOLERANCE
     # a long record drops the rate but not below 1 Hz (tau = 1 s stays on the grid)

@@ -4,7 +4,6 @@ the claims in three set-ups, and the headline built on them, against hand-comput
 import math
 from dataclasses import dataclass, replace
 
-import numpy as np
 import pytest
 from numpy.testing import assert_allclose
 from scipy.stats import chi2

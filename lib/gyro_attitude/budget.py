@@ -141,7 +141,6 @@ import math
 import re
 import time
 from dataclasses import dataclass, field
-from importlib import resources
 from pathlib import Path
 from typing import Mapping, Sequence
 
@@ -1094,7 +1093,6 @@ def _deterministic_runs(plan: _Plan, sim: dict, timings: dict) -> tuple:
     spec, rate_dps, accel_ms2 = plan.spec, plan.rate_dps, plan.accel_ms2
     options, conv, fs = plan.options, plan.options.conventions, plan.options.fs_hz
     noise_fs_max_s, long_fs_hz = plan.noise_fs_max_s, plan.long_fs_hz
-    n_noise_runs, present, hs = plan.n_noise_runs, plan.present, plan.horizons_s
     sim_h, short_h, long_h = plan.sim_h, plan.short_h, plan.long_h
     span = float(sim_h[-1])
     short_span = float(short_h[-1]) if short_h.size else 0.0
@@ -1210,10 +1208,7 @@ def _simulated_total(plan: _Plan, sim: dict, det_short, det_long, t_short, short
                      std_long) -> tuple:
     """The simulated total at the horizons (into sim), and as a curve: (t_sim, sim_t,
     sim_total, span)."""
-    spec, rate_dps, accel_ms2 = plan.spec, plan.rate_dps, plan.accel_ms2
-    options, conv, fs = plan.options, plan.options.conventions, plan.options.fs_hz
-    noise_fs_max_s, long_fs_hz = plan.noise_fs_max_s, plan.long_fs_hz
-    n_noise_runs, present, hs = plan.n_noise_runs, plan.present, plan.horizons_s
+    spec, conv, present = plan.spec, plan.options.conventions, plan.present
     rule, n_sigma, thr = plan.rule, plan.n_sigma, plan.thresholds_deg
     short_h, long_h = plan.short_h, plan.long_h
     k = scale_factor_error(spec, conv)

@@ -48,9 +48,9 @@ import numpy as np
 from . import attitude
 from ._validate import check_positive
 from .gyros import resolve_gyro
-from .sensors import (Conventions, ErrorSources, GyroSpec, _expm1_plus,
+from .sensors import (Conventions, ErrorSources, _expm1_plus,
                       accel_sensitivity_rps_per_ms2, bias_rps, flicker_gm_terms,
-                      gauss_markov_avar, noise_sigma_rps, rate_random_walk_rps_per_rts,
+                      noise_sigma_rps, rate_random_walk_rps_per_rts,
                       scale_factor_error)
 from .units import DEG, RAD
 

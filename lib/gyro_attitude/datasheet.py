@@ -67,8 +67,6 @@ import difflib
 import math
 import re
 from dataclasses import dataclass
-from importlib import resources
-from pathlib import Path
 from typing import Mapping
 
 import numpy as np

@@ -40,7 +40,6 @@ from dataclasses import dataclass, field
 from decimal import Decimal
 from functools import lru_cache
 from importlib import resources
-from typing import Mapping
 
 import numpy as np
 import pandas as pd

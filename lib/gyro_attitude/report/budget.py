@@ -44,9 +44,8 @@ from ..allan import GyroCheck
 from ..budget import (COMBINE_RULES, KEYS, MAX_TIME_S, RANDOM_SOURCES, SOURCES, Budget,
                       Comparison, SummaryRow, clearly_longer, horizon_label, rank_longest,
                       threshold_label)
-from ..sensors import (accel_sensitivity_rps_per_ms2, bias_rps, flicker_adev_ripple,
+from ..sensors import (flicker_adev_ripple,
                        scale_factor_error)
-from ..units import RAD
 from .allan import conditions_text as allan_conditions
 from .allan import agreement_text, draw_check, fmt, log_axes
 from ..results_contract import budget_name, budget_summary_name

@@ -859,7 +859,7 @@ def conclusion_markdown(st: dis.Study) -> str:
         f"within {_RULE}. published / face value is {b_lo:.3g} to {b_hi:.3g} for the "
         f"bias numbers (lowest {lowest}), {s_lo:.3g} to {s_hi:.3g} for the "
         f"{len(s_hit)} independent scale-factor numbers the explanation matches"
-        + (f" (" + ", ".join(f"{i} {scale[i]:.3g}" for i in s_out) + " apart)" if s_out else "")
+        + (" (" + ", ".join(f"{i} {scale[i]:.3g}" for i in s_out) + " apart)" if s_out else "")
         + f", and {a_lo:.3g} to {a_hi:.3g} for the acceleration numbers.",
         f"- **Explanation: {h.name}** ({h.description}). c = {expl.time_scale:.4f}, fitted on "
         f"{len(ev.fitted)} numbers ({', '.join(ev.fitted)}): the runs behave as if they lasted "
@@ -896,7 +896,7 @@ def conclusion_markdown(st: dis.Study) -> str:
                      f"{len(loo.ids)} left-out numbers are predicted within "
                      f"{_RULE} (RMS log error {loo.rms_log_error:.3f}).")
     if st.tests is not None:
-        lines.append(f"- **c number by number** (results/own_c.csv, right of the figure): "
+        lines.append("- **c number by number** (results/own_c.csv, right of the figure): "
                      + _c_agreement_text(st) + ".")
         t = st.tests
         lines.append(f"- **The numbers as tests**: grouped by the error term each tests "

@@ -31,7 +31,6 @@ from IPython.display import Image, Markdown
 
 from .. import comparison, evidence, paper
 from .._validate import grid_index
-from ..experiment import SimOptions
 from ..paper import FigureRun
 from ..reproduction import BreakdownResult, ModelOutputResult, SurfaceResult
 from .. import results_contract as contract
