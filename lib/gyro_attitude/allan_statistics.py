@@ -279,20 +279,15 @@ def _window(taus_s, tau_range_s, min_points: int, adev=None, edf=None):
         raise ValueError(f"tau_range_s: needs at least {min_points} averaging times in "
                          f"[{lo:g}, {hi:g}] s, found {int(sel.sum())}")
     out = [sel]
-    if adev is not None:
-        a = np.asarray(adev, dtype=float)
-        if a.shape != t.shape:
-            raise ValueError(f"adev_dps: must have the shape of taus_s {t.shape}, got {a.shape}")
-        if not np.all(np.isfinite(a[sel])) or np.any(a[sel] <= 0):
-            raise ValueError("adev_dps: must be finite and > 0 in the fit window")
-        out.append(a)
-    if edf is not None:
-        e = np.asarray(edf, dtype=float)
-        if e.shape != t.shape:
-            raise ValueError(f"edf: must have the shape of taus_s {t.shape}, got {e.shape}")
-        if not np.all(np.isfinite(e[sel])) or np.any(e[sel] <= 0):
-            raise ValueError("edf: must be finite and > 0 in the fit window")
-        out.append(e)
+    for name, values in (("adev_dps", adev), ("edf", edf)):
+        if values is None:
+            continue
+        v = np.asarray(values, dtype=float)
+        if v.shape != t.shape:
+            raise ValueError(f"{name}: must have the shape of taus_s {t.shape}, got {v.shape}")
+        if not np.all(np.isfinite(v[sel])) or np.any(v[sel] <= 0):
+            raise ValueError(f"{name}: must be finite and > 0 in the fit window")
+        out.append(v)
     return out
 
 
