@@ -367,24 +367,66 @@ def test_model_terms_fit_describes_the_curve():
         f"{a.model.terms['bias_instability'][0].value:.6g} deg/s"
 
 
-def test_bump_fit_does_not_describe_and_sheet_takes_slope_lines(tmp_path):
-    # white noise and flicker with a sinusoid of 600 s period on top: its ADEV is a bump near
-    # 0.37 x 600 s falling as 1 / tau after it, which no IEEE 952 term has. The fit of the sum
-    # misses it (chi2/dof about 20 for this seed, far above 4), and the datasheet takes the N
-    # slope line, not the fit's coefficients
-    from gyro_attitude.datasheet import read_datasheet
-    from gyro_attitude.report import characterise as report
+def _bump_record():
+    # white noise and flicker with a sinusoid of 600 s period and 0.01 deg/s amplitude on top:
+    # its ADEV is a bump near 0.37 x 600 s falling as 1 / tau after it, which no IEEE 952 noise
+    # term has
     fs = 20.0
     n = int(3 * 3600 * fs)
     rng = np.random.default_rng(22)
     t = np.arange(n) / fs
     y = (_white_rrw_flicker(rng, n, fs, n_dps=0.005, b_dps=1e-3)
          + 0.01 * np.sin(2 * math.pi * t / 600.0 + 0.3) * DEG)
+    return y, fs
+
+
+def test_bump_fit_of_the_sum_misses_it_and_the_sinusoid_names_it(tmp_path):
+    # the fit of the IEEE terms' sum misses the bump (chi2/dof about 20 for this seed, far
+    # above 4); the accepted model, with no noise model describing the curve, holds IEEE 952
+    # C.8's sinusoid: its line at 1/600 Hz of 0.01 deg/s found back, the datasheet takes the
+    # model's N (not the slope line's, nor the fit of the sum's coefficients) and names the
+    # line, which the budget does not carry
+    from gyro_attitude.adev.noise_models import SIN
+    from gyro_attitude.datasheet import read_datasheet
+    from gyro_attitude.report import characterise as report
+    y, fs = _bump_record()
     c = characterise(y, fs, progress=False)
     a = c.axes[0]
     q = a.fit_quality
     assert not q.describes and q.chi2_per_dof > 10.0, q.reason
     assert q.n_outside > q.n_points // 2
+    m = a.model
+    assert m.accepted.describes and SIN in m.accepted.model, m.selection.reason
+    assert "a sinusoid was tried" in m.selection.reason
+    amp, f0 = m.terms["sinusoid"]
+    assert f0.low <= 1.0 / 600.0 <= f0.high and abs(f0.value * 600.0 - 1.0) < 0.05
+    assert amp.low <= 0.01 <= amp.high and abs(amp.value / 0.01 - 1.0) < 0.2
+    n_model = m.terms["angle_random_walk"][0]
+    assert n_model.low <= 0.005 <= n_model.high
+    sheet = report.datasheet(c, a, "bump", "bump.npy")
+    read_datasheet(sheet)
+    assert sheet["noise_density"]["value"] == f"{n_model.value:.6g} (deg/s)/sqrt(Hz)"
+    assert "sinusoid (IEEE 952 C.8): a line at" in sheet["note"]
+    assert "the budget does not carry it" in sheet["note"]
+    text = report.summary_text(c)
+    assert "the fit of the sum does not describe the curve" in text
+    assert "its coefficients are not used" in text
+    assert "sinusoid (IEEE 952 C.8)" in text
+    rows = {r["quantity"]: r for r in report.term_rows(c, a)}
+    assert_allclose(rows["fit_chi2_per_dof"]["value"], q.chi2_per_dof, rtol=1e-12)
+    assert rows["fit_taus_outside_interval"]["value"] == q.n_outside
+    assert rows["fit_chi2_per_dof"]["resolved"] is False
+
+
+def test_bump_without_the_sinusoid_sheet_takes_slope_lines():
+    # the same record with the sinusoid not allowed: no model describes the curve, and the
+    # datasheet takes the N slope line, never the fit's coefficients
+    from gyro_attitude.datasheet import read_datasheet
+    from gyro_attitude.report import characterise as report
+    y, fs = _bump_record()
+    c = characterise(y, fs, progress=False, sinusoid="never")
+    a = c.axes[0]
+    assert not a.model.accepted.describes
     sheet = report.datasheet(c, a, "bump", "bump.npy")
     read_datasheet(sheet)
     n_slope = a.slope["angle_random_walk"]
@@ -396,13 +438,6 @@ def test_bump_fit_does_not_describe_and_sheet_takes_slope_lines(tmp_path):
     for term, f in (("bias_instability", "bias_instability"),
                     ("rate_random_walk", "rate_random_walk")):
         assert (f in sheet) == a.slope[term].resolved
-    text = report.summary_text(c)
-    assert "the fit of the sum does not describe the curve" in text
-    assert "its coefficients are not used" in text
-    rows = {r["quantity"]: r for r in report.term_rows(c, a)}
-    assert_allclose(rows["fit_chi2_per_dof"]["value"], q.chi2_per_dof, rtol=1e-12)
-    assert rows["fit_taus_outside_interval"]["value"] == q.n_outside
-    assert rows["fit_chi2_per_dof"]["resolved"] is False
 
 
 def test_sheet_takes_allan_minimum_when_fit_rejected():

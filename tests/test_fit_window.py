@@ -52,6 +52,14 @@ def test_window_keeps_a_quantization_rise_and_cuts_a_ripple():
     w = find_fit_window(T, 0.04 * ripple / np.sqrt(T), EDF, SLOPES)
     assert w.window_s == (0.1, 10.0)
     assert "a ripple" in w.reason and "+18 % at 0.05 s" in w.reason
+    # below the ripple nothing lies under the plateau: were the ripple part of the curve, the
+    # window would start at the first tau; with the first tau under it, at the second
+    assert w.ripple_start_s == 0.01
+    ripple[0] = 0.8
+    w = find_fit_window(T, 0.04 * ripple / np.sqrt(T), EDF, SLOPES)
+    assert w.window_s == (0.1, 10.0) and w.ripple_start_s == 0.02
+    # no ripple, no such start
+    assert math.isnan(find_fit_window(T, 0.04 * rise / np.sqrt(T), EDF, SLOPES).ripple_start_s)
 
 
 def test_window_without_plateau_is_the_whole_curve():
@@ -264,3 +272,34 @@ def test_bandwidth_window_refuses_what_it_cannot_use():
     # 0.1 Hz: tau_min 120 s, beyond the last tau (100 s)
     with pytest.raises(ValueError, match=r"^bandwidth_hz: .* fewer than 2"):
         bandwidth_window(taus, 0.1)
+
+
+def test_window_stepped_up_past_a_ringing_first_tau():
+    # white noise of 0.04 (deg/s)/sqrt(Hz), exact, whose first tau a filter's ringing holds 2 %
+    # low: over the window found from there no model describes the curve (the dip is ~28 sd of
+    # a point of 1e6 edf); one tau up, N alone does, and the window is stepped up to it and
+    # says so. With the sinusoid "never" the window stays where it was found
+    from dataclasses import replace
+    from gyro_attitude.adev.curve import AdevCurve
+    from gyro_attitude.adev.fit_window import FitWindow
+    from gyro_attitude.adev.model_reading import STEP_UP
+    t = np.logspace(-1, 2, 31)
+    edf = np.full(t.size, 1e6)
+    off = np.exp(0.25 * (polygamma(0, edf / 2) - np.log(edf / 2)))
+    adev = 0.04 / np.sqrt(t) * off
+    adev[0] *= 0.98
+    curve = AdevCurve(taus_s=t, adev_dps=adev, edf=edf, ci_low_dps=adev * 0.99,
+                      ci_high_dps=adev * 1.01, ci=0.6827, alpha=np.zeros(t.size, int),
+                      n_samples=10 ** 8, fs_hz=100.0)
+    found = FitWindow((float(t[0]), float(t[-1])), 1.0, 0.04, 0.0, "data", "found")
+    m = read_model(curve, None, 1e4, window=found)
+    assert m.window.window_s == (float(t[1]), float(t[-1]))
+    assert m.accepted.label == "N" and m.accepted.describes
+    assert f"the first of the {STEP_UP} taus from 0.1 s" in m.window.reason
+    assert_allclose(m.terms["angle_random_walk"][0].value, 0.04, rtol=1e-6)
+    kept = read_model(curve, None, 1e4, window=found, sinusoid="never")
+    assert kept.window.window_s == (float(t[0]), float(t[-1]))
+    assert not kept.accepted.describes
+    # a window given is never moved
+    given = read_model(curve, None, 1e4, window=replace(found, source="given"))
+    assert given.window.window_s == (float(t[0]), float(t[-1]))

@@ -3,7 +3,8 @@
 References: the Allan variance of a sampled first-order Gauss-Markov (AR(1)) process computed in
 numpy here from its autocovariance (the variance of an m-sample mean minus the covariance of two
 adjacent ones), the closed-form limits (white noise far above T, a random walk far below), and
-the one-term weighted mean of adev.fit.fit_terms written out by hand.
+the one-term weighted mean of adev.fit.fit_terms written out by hand; for the sinusoid, the
+overlapping Allan deviation of a sampled sine computed by allantools.
 """
 
 import math
@@ -13,8 +14,9 @@ import pytest
 from numpy.testing import assert_allclose
 from scipy.special import digamma, polygamma
 
-from gyro_attitude.adev.noise_models import (CANDIDATE_MODELS, GM, MAX_CHI2_PER_DOF, fit_model,
-                                        gauss_markov_avar, select_model)
+from gyro_attitude.adev.noise_models import (CANDIDATE_MODELS, GM, MAX_CHI2_PER_DOF, SIN,
+                                             SINUSOID_MODELS, fit_model, gauss_markov_avar,
+                                             select_model, sinusoid_avar)
 from gyro_attitude.units import DEG
 
 
@@ -167,3 +169,70 @@ def test_the_std_bounds_jacobian_is_central_and_accurate():
     at_edge = _jacobian(ln_m, theta, lo, theta)      # theta at its upper bound: one-sided
     assert_allclose(at_edge, exact, rtol=0, atol=1e-3)
     assert not np.allclose(at_edge, exact, rtol=0, atol=1e-9)
+
+
+def test_sinusoid_avar_equals_allantools_on_a_sampled_sine():
+    # IEEE 952 C.8 against allantools' overlapping ADEV of a sampled sine (amplitude 0.3 at
+    # 0.7 Hz, 1000 Hz, 400 s): the sampled m-point means differ from the continuous ones by
+    # O((pi f0 / fs)^2) = 5e-6, the finite record's phase average by O(1 / (f0 T)) where the
+    # curve is not near a zero
+    allantools = pytest.importorskip("allantools")
+    fs, f0, amp = 1000.0, 0.7, 0.3
+    y = amp * np.sin(2 * math.pi * f0 * np.arange(int(400 * fs)) / fs + 0.4)
+    taus = np.array([0.05, 0.2, 0.53, 1.0, 2.5])
+    t, ad, _, _ = allantools.oadev(y, rate=fs, data_type="freq", taus=taus)
+    assert_allclose(sinusoid_avar(t, amp, f0), ad ** 2, rtol=2e-2)
+    # zero at 1 / f0, 0.725 amp at its peak
+    assert sinusoid_avar([1.0 / f0], amp, f0)[0] < 1e-30
+    assert_allclose(math.sqrt(sinusoid_avar([0.3710096 / f0], amp, f0)[0]), 0.72461 * amp,
+                    rtol=1e-5)
+
+
+def test_fit_recovers_an_exact_sinusoid_beside_the_noise():
+    # N + SIN + B + K, an accelerometer-like line at 0.56 Hz: each found back from its exact
+    # curve (the start is the reweighted linear fit; a single unweighted one lands far off)
+    t = np.logspace(-1, 3, 41)
+    n, amp, f0, b, k = 0.02, 0.05, 0.56, 0.004, 5e-4
+    avar = (n ** 2 / t + sinusoid_avar(t, amp, f0) + (2 * math.log(2) / math.pi) * b ** 2
+            + k ** 2 * t / 3)
+    f = fit_model(t, np.sqrt(avar), np.full(t.size, 1e6),
+                  ("angle_random_walk", SIN, "bias_instability", "rate_random_walk"), (0.1, 1e3))
+    got = [f.params[0][0], *f.params[1], f.params[2][0], f.params[3][0]]
+    assert_allclose(got, [n, amp, f0, b, k], rtol=1e-6)
+    assert f.chi2 < 1e-8 and f.determined
+
+
+def test_a_line_outside_the_window_is_not_determined():
+    # the line's peak (0.371 / f0 = 0.0066 s at 56 Hz) below the window's first tau: the
+    # frequency is held at its bound, the model not determined
+    t = np.logspace(-1, 2, 31)
+    avar = 0.02 ** 2 / t + sinusoid_avar(t, 0.5, 56.0)
+    f = fit_model(t, np.sqrt(avar), np.full(t.size, 1e5), ("angle_random_walk", SIN), (0.1, 100))
+    assert not f.determined
+    assert f.params[1][1] <= 0.3710096 / 0.1 * (1 + 1e-6)
+
+
+def test_sinusoid_tried_only_when_needed():
+    rng = np.random.default_rng(5)
+    from gyro_attitude.adev.curve import overlapping_adev
+    white = overlapping_adev(rng.normal(0.0, 0.1, 200_000), 100.0)
+    sel = select_model(white.taus_s, white.adev_dps, white.edf, (0.1, 200.0))
+    assert not any(SIN in f.model for f in sel.fits)
+    assert "sinusoid" not in sel.reason
+    both = select_model(white.taus_s, white.adev_dps, white.edf, (0.1, 200.0),
+                        sinusoid="always")
+    assert sum(SIN in f.model for f in both.fits) == len(SINUSOID_MODELS)
+    assert both.accepted.label == "N"
+    # white noise and a line no noise model describes: tried, found, named
+    x = np.arange(400_000) / 100.0
+    lined = overlapping_adev(rng.normal(0.0, 0.1, x.size)
+                             + 0.05 * np.sin(2 * math.pi * 0.5 * x), 100.0)
+    sel = select_model(lined.taus_s, lined.adev_dps, lined.edf, (0.1, 400.0))
+    assert sel.accepted.describes and SIN in sel.accepted.model, sel.reason
+    assert "a sinusoid was tried" in sel.reason
+    assert_allclose(sel.accepted.term(SIN)[0], (0.05, 0.5), rtol=0.03)
+    never = select_model(lined.taus_s, lined.adev_dps, lined.edf, (0.1, 400.0),
+                         sinusoid="never")
+    assert not any(SIN in f.model for f in never.fits) and not never.accepted.describes
+    with pytest.raises(ValueError, match="sinusoid: must be one of needed, always, never"):
+        select_model(lined.taus_s, lined.adev_dps, lined.edf, (0.1, 400.0), sinusoid="yes")

@@ -85,13 +85,13 @@ def test_local_slope_window_holds_both_half_decade_ends():
     # taus on a grid of exactly 10 per decade: the local slope at each tau is the weighted fit
     # over the taus within a factor sqrt(10) either side, both ends included (five grid points
     # either side, whichever way the products round)
-    from gyro_attitude.adev.characterise import _local_slopes
+    from gyro_attitude.adev.fit import local_slopes
     taus = 10.0 ** (np.arange(-20, 21) / 10.0)
     m = taus * 100.0
     rng = np.random.default_rng(4)
     adev = 0.04 / np.sqrt(taus) * np.exp(0.05 * rng.standard_normal(taus.size))
     edf = np.maximum(1e6 / m, 5.0)
-    got = _local_slopes(_curve(taus, adev, edf))
+    got = local_slopes(_curve(taus, adev, edf))
     sd = np.sqrt(polygamma(1, edf / 2))
     y = np.log(adev) - 0.25 * (digamma(edf / 2) - np.log(edf / 2)) * 2
     for i in range(5, taus.size - 5):

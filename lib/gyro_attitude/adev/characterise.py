@@ -79,9 +79,10 @@ from .._validate import check_open_unit, check_positive
 from ..units import RAD
 from .curve import (ONE_SIGMA_CI, AdevCurve, greenhall_edf, interval_factors, ln_avar_offset,
                     ln_avar_sd)
-from .fit import adev_slope, fit_terms
+from .fit import fit_terms, local_slopes
 from .fit_window import FitWindow, bandwidth_window, find_fit_window
 from .model_reading import ModelReading, given_window, read_model, z_of
+from .noise_models import SINUSOID_CHOICES
 from .record_pass import (ArraySource, CombinedSegments, as_source, one_pass, recording_notes,
                           segments_pass)
 from .streaming import DECIMATED_POINTS, EXACT_MAX_M
@@ -313,23 +314,6 @@ def _upper_bound(curve: AdevCurve, shape: np.ndarray, sel: np.ndarray) -> float:
     return float(np.min(curve.ci_high_dps[sel] / np.sqrt(shape[sel])))
 
 
-def _local_slopes(curve: AdevCurve) -> np.ndarray:
-    """The curve's log-log slope at each tau: weighted fit over one decade around it (at least
-    three points), shape (n_taus,)."""
-    t = curve.taus_s
-    out = np.empty(t.size)
-    for i in range(t.size):
-        # both ends padded: a grid point a half-decade away is in whichever way the product rounds
-        sel = ((t >= t[i] / math.sqrt(10.0) * (1 - 1e-12))
-               & (t <= t[i] * math.sqrt(10.0) * (1 + 1e-12)))
-        if sel.sum() < 3:
-            sel = np.zeros(t.size, bool)
-            sel[np.argsort(np.abs(np.log(t / t[i])), kind="stable")[:3]] = True
-        ts = t[sel]
-        out[i] = adev_slope(t, curve.adev_dps, (ts[0], ts[-1]), curve.edf)
-    return out
-
-
 def _runs(mask: np.ndarray) -> list:
     """(start, stop) of each run of True, longest first (earliest first among equals)."""
     edges = np.flatnonzero(np.diff(np.concatenate([[0], mask.astype(int), [0]])))
@@ -346,7 +330,7 @@ def _slope_readings(curve: AdevCurve, shapes: dict, z: float, window=None) -> tu
     everywhere = np.ones(t.size, bool)
     inside = everywhere if window is None else (
         (t >= window[0] * (1 - 1e-12)) & (t <= window[1] * (1 + 1e-12)))
-    local = _local_slopes(curve)
+    local = local_slopes(curve)
     i_min = int(np.argmin(curve.adev_dps))
     for term in TERMS:
         s = shapes[term]
@@ -550,7 +534,8 @@ def characterise(recording, fs_hz: float | None = None, *, ci: float = ONE_SIGMA
                  fit_window_s=None, bandwidth_hz: float | None = None, per_decade: int = 10,
                  chunk_size: int | None = None,
                  exact_max_m: int = EXACT_MAX_M, decimated_points: int = DECIMATED_POINTS,
-                 taus_s=None, axes=None, progress: "bool | None" = None) -> Characterisation:
+                 taus_s=None, axes=None, progress: "bool | None" = None,
+                 sinusoid: str = "needed") -> Characterisation:
     """Characterise a static gyro recording: ADEV with intervals, terms read two ways, the mean.
 
     Parameters
@@ -584,6 +569,10 @@ def characterise(recording, fs_hz: float | None = None, *, ci: float = ONE_SIGMA
     progress : bool, optional
         A progress line on stderr: None (default) after a few seconds of work, True always,
         False never.
+    sinusoid : {"needed", "always", "never"}
+        When the accepted model may hold a sinusoid (a spectral line, IEEE 952 C.8): only when
+        no noise model describes the curve (default), always beside them, or never
+        (adev.noise_models.select_model, adev.model_reading.read_model).
 
     Returns
     -------
@@ -606,6 +595,9 @@ def characterise(recording, fs_hz: float | None = None, *, ci: float = ONE_SIGMA
     True
     """
     ci = check_open_unit("ci", ci)
+    if sinusoid not in SINUSOID_CHOICES:
+        raise ValueError(f"sinusoid: must be one of {', '.join(SINUSOID_CHOICES)}, got "
+                         f"{sinusoid!r}")
     if bandwidth_hz is not None:
         bandwidth_hz = check_positive("bandwidth_hz", bandwidth_hz)
         if fit_window_s is not None:
@@ -649,11 +641,11 @@ def characterise(recording, fs_hz: float | None = None, *, ci: float = ONE_SIGMA
         white = _curve(res, j, np.zeros(taus.size, dtype=int), ci)
         fw = (given_window(taus, window) if fit_window_s is not None else
               bandwidth_window(taus, bandwidth_hz) if bandwidth_hz is not None else
-              find_fit_window(taus, white.adev_dps, white.edf, _local_slopes(white)))
+              find_fit_window(taus, white.adev_dps, white.edf, local_slopes(white)))
         fit, curve, model, rng = _fit_readings(lambda a, j=j: _curve(res, j, a, ci), taus,
                                                fw.window_s, z)
         slope, amin, amin_tau = _slope_readings(curve, term_avar_shapes(taus), z, fw.window_s)
-        reading = read_model(curve, None, duration, window=fw)
+        reading = read_model(curve, None, duration, window=fw, sinusoid=sinusoid)
         # the turn-on bias's standard error from the accepted model (adev.model_reading)
         se_mean, se_drift = reading.mean_se_dps, reading.drift_se_dps
         grid = grids[j]

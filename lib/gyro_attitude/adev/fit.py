@@ -20,6 +20,8 @@ TermFit, fit_terms
     Coefficients of known shapes read from an ADEV, with the bound on each one's relative std.
 adev_slope, slope_sigma_bound
     The log-log slope over a window (free fit), and a bound on its std.
+local_slopes
+    The log-log slope at each tau, over a decade around it.
 """
 
 from __future__ import annotations
@@ -34,7 +36,7 @@ from ..units import DEG, RAD
 from .curve import ln_avar_offset, ln_avar_sd
 
 __all__ = ["SLOPE_TAU_RANGE_S", "as_taus", "tau_window", "TermFit", "fit_terms", "adev_slope",
-           "slope_sigma_bound"]
+           "slope_sigma_bound", "local_slopes"]
 
 
 def _special():
@@ -344,3 +346,34 @@ def slope_sigma_bound(taus_s, edf, tau_range_s=SLOPE_TAU_RANGE_S, weighted: bool
     sd = ln_avar_sd(e[sel])
     w = 1.0 / sd ** 2 if weighted else np.ones_like(x)
     return float(np.sum(np.abs(_slope_coeffs(x, w)) * sd / 2.0))
+
+
+def local_slopes(curve) -> np.ndarray:
+    """The curve's log-log slope at each tau: weighted fit over one decade around it (at least
+    three points), shape (n_taus,).
+
+    Parameters
+    ----------
+    curve : adev.curve.AdevCurve, or anything with taus_s, adev_dps and edf
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from types import SimpleNamespace
+    >>> t = np.logspace(-1, 2, 16)
+    >>> c = SimpleNamespace(taus_s=t, adev_dps=0.01 / np.sqrt(t), edf=np.full(16, 100.0))
+    >>> local_slopes(c).round(6).tolist()[:2]
+    [-0.5, -0.5]
+    """
+    t = curve.taus_s
+    out = np.empty(t.size)
+    for i in range(t.size):
+        # both ends padded: a grid point a half-decade away is in whichever way the product rounds
+        sel = ((t >= t[i] / math.sqrt(10.0) * (1 - 1e-12))
+               & (t <= t[i] * math.sqrt(10.0) * (1 + 1e-12)))
+        if sel.sum() < 3:
+            sel = np.zeros(t.size, bool)
+            sel[np.argsort(np.abs(np.log(t / t[i])), kind="stable")[:3]] = True
+        ts = t[sel]
+        out[i] = adev_slope(t, curve.adev_dps, (ts[0], ts[-1]), curve.edf)
+    return out

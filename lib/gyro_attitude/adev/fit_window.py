@@ -17,7 +17,10 @@ where sigma(tau) sqrt(tau) has come up to its plateau:
    under that is the filter's; a tau above it is kept only when sigma sqrt(tau) keeps rising
    (within the same noise) to the first tau, as a quantization makes it, and is a ripple when
    it falls back somewhere below (a filter's ringing, a periodic component). The window starts
-   at the tau above the first tau that is neither.
+   at the tau above the first tau that is neither. Below a ripple, the tau above the first
+   that lies under the plateau is where the window would start were the ripple part of the
+   curve (FitWindow.ripple_start_s): a model with a sinusoid may describe it
+   (adev.model_reading).
 
 A curve with no white-noise run (no local slope near -1/2) is fitted from its first tau, and that
 is said. The window ends at the curve's last tau.
@@ -92,6 +95,10 @@ class FitWindow:
         (the whole curve).
     reason : str
         In words.
+    ripple_start_s : float
+        When the window starts above a ripple: where it would start were the ripple part of
+        the curve (the tau above the first under the plateau, below the ripple), for a model
+        with a sinusoid to try (model_reading); nan otherwise.
     """
 
     window_s: tuple
@@ -100,6 +107,7 @@ class FitWindow:
     deficit: float
     source: str
     reason: str
+    ripple_start_s: float = float("nan")
 
 
 def find_fit_window(taus_s, adev_dps, edf, local_slopes) -> FitWindow:
@@ -170,6 +178,10 @@ def find_fit_window(taus_s, adev_dps, edf, local_slopes) -> FitWindow:
     plateau = float(math.exp(ln_y[star]))
     deficit = float(1.0 - math.exp(ln_y[0]) / plateau)
     lo = float(t[start])
+    ripple_start = float("nan")
+    if why == "ripple":
+        under = [i for i in range(start - 1, -1, -1) if dev[i] < -thr[i]]
+        ripple_start = float(t[under[0] + 1 if under else 0])
     if start == 0:
         reason = (f"sigma*sqrt(tau) is on its white-noise plateau ({plateau:.4g} deg/s/sqrt(Hz) "
                   f"at {t[star]:.3g} s) down to the first tau, {t[0]:.3g} s: the whole curve")
@@ -182,7 +194,8 @@ def find_fit_window(taus_s, adev_dps, edf, local_slopes) -> FitWindow:
         reason = (f"from {lo:.3g} s, where sigma*sqrt(tau) is on its white-noise plateau "
                   f"({plateau:.4g} deg/s/sqrt(Hz) at {t[star]:.3g} s, within {PLATEAU_Z:g} "
                   f"standard deviations); {below}, which no noise term describes")
-    return FitWindow((lo, whole[1]), float(t[star]), plateau, deficit, "data", reason)
+    return FitWindow((lo, whole[1]), float(t[star]), plateau, deficit, "data", reason,
+                     ripple_start)
 
 
 def filter_avar_deficit(tau_s, bandwidth_hz: float) -> np.ndarray:

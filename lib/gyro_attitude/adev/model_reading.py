@@ -6,7 +6,13 @@ The reading a characterisation takes home for one axis (characterise uses it for
   or the window the user gives);
 - the accepted model (noise_models.select_model over that window) and each term with its
   interval at the level ``ci``: value exp(-+ z rel) with z = ndtri(1/2 + ci/2) and rel the
-  widened Minkowski bound on its relative std;
+  widened Minkowski bound on its relative std. When no model describes the curve over a window
+  found from the data, the window's start is stepped up, tau by tau, over STEP_UP taus from
+  it (from below its ripple when it was found above one: a spectral line's hump, IEEE 952 C.8,
+  is a ripple a model with a sinusoid can describe), and the first start over which the
+  accepted model describes the curve is taken, said so: the found start can sit on a filter's
+  ringing, and the taus under a line are the white noise's best determined. Else the first
+  reading stands;
 - the bias instability, on every axis: the Allan minimum of the measured curve with its
   interval, flagged as a bound when it lies at the curve's last tau (the curve is still falling:
   the floor is below the last point, its upper interval limit bounds it); and the accepted
@@ -20,6 +26,8 @@ The reading a characterisation takes home for one axis (characterise uses it for
 
 API
 ---
+STEP_UP
+    How far a window's start is stepped up.
 TermValue, BiasInstability, ModelReading
     Results.
 z_of
@@ -41,8 +49,13 @@ from .fit_window import FitWindow, find_fit_window
 from .noise_models import GM, ModelFit, ModelSelection, select_model
 from .terms import BIAS_INSTABILITY_FACTOR
 
-__all__ = ["TermValue", "BiasInstability", "ModelReading", "z_of", "given_window",
+__all__ = ["STEP_UP", "TermValue", "BiasInstability", "ModelReading", "z_of", "given_window",
            "read_model"]
+
+# a window found from the data whose curve no model describes is tried from each of this many
+# taus at and above its start (at 10 taus per decade, up to a factor 2.5 above it: beyond, the
+# white noise the first taus determine is lost)
+STEP_UP = 5
 
 
 def z_of(ci: float) -> float:
@@ -124,8 +137,9 @@ class ModelReading:
     window : FitWindow
     selection : ModelSelection
     terms : dict component -> tuple of TermValue
-        Each component of the accepted model: (coefficient,) or (sigma_dps, T_s) for GM; a GM
-        that appears twice is under "gauss_markov" as a tuple of pairs (see gauss_markov).
+        Each component of the accepted model: (coefficient,), (amplitude_dps, f0_hz) for a
+        sinusoid, or for GM (sigma_dps, T_s); a GM that appears twice is under "gauss_markov"
+        as a tuple of pairs (see gauss_markov).
     gauss_markov : tuple of (TermValue, TermValue)
         The Gauss-Markov terms (sigma_dps, correlation_time_s), shortest T first.
     bias_instability : BiasInstability
@@ -172,6 +186,32 @@ def given_window(taus, fit_window_s) -> FitWindow:
                      f"{w[0]:.3g}-{w[1]:.4g} s, as given (fit_window_s)")
 
 
+def _stepped_up(curve, window: FitWindow, sinusoid: str):
+    """(window, selection) from the first of the STEP_UP taus at and above the found window's
+    start (below its ripple, when it starts above one) over which the accepted model describes
+    the curve; None when there is none (module docstring)."""
+    from dataclasses import replace
+    t = np.asarray(curve.taus_s, dtype=float)
+    found = window.window_s[0]
+    lo = window.ripple_start_s if math.isfinite(window.ripple_start_s) else found
+    i0 = int(np.searchsorted(t, lo * (1 - 1e-12)))
+    for i in range(i0, min(i0 + STEP_UP, t.size - 1)):
+        if abs(t[i] / found - 1.0) < 1e-9:
+            continue
+        sel = select_model(t, curve.adev_dps, curve.edf, (float(t[i]), window.window_s[1]),
+                           sinusoid=sinusoid)
+        if sel.accepted.describes:
+            where = ("below the ripple the window was found above, " if t[i] < found * (1 - 1e-9)
+                     else "")
+            reason = (f"from {t[i]:.3g} s: {where}the first of the {STEP_UP} taus from "
+                      f"{t[i0]:.3g} s over which a model describes the curve (none does from "
+                      f"{found:.3g} s, where the curve was found to leave its filter: "
+                      f"{window.reason})")
+            return replace(window, window_s=(float(t[i]), window.window_s[1]),
+                           reason=reason), sel
+    return None
+
+
 def _floor(fit: ModelFit, taus) -> tuple:
     """(floor, its tau, its rel std bound) of the model's ADEV over taus."""
     t = np.asarray(taus, dtype=float)
@@ -199,7 +239,7 @@ def _with(fit: ModelFit, params) -> ModelFit:
 
 
 def read_model(curve, local_slopes, duration_s: float, fit_window_s=None,
-               window: FitWindow | None = None) -> ModelReading:
+               window: FitWindow | None = None, sinusoid: str = "needed") -> ModelReading:
     """One Allan curve read through its accepted model (module docstring).
 
     Parameters
@@ -213,7 +253,11 @@ def read_model(curve, local_slopes, duration_s: float, fit_window_s=None,
     fit_window_s : (float, float), optional
         A window to use instead of the one found from the data.
     window : FitWindow, optional
-        The window already found (find_fit_window, or given_window), used as it is.
+        The window already found (find_fit_window, or given_window), used as it is (but for
+        the window through a ripple it names, module docstring).
+    sinusoid : {"needed", "always", "never"}
+        When a sinusoid's models are tried (noise_models.select_model); "never" also keeps a
+        window found from the data where it was found.
 
     Returns
     -------
@@ -235,7 +279,11 @@ def read_model(curve, local_slopes, duration_s: float, fit_window_s=None,
     if window is None:
         window = (find_fit_window(t, curve.adev_dps, curve.edf, local_slopes)
                   if fit_window_s is None else given_window(t, fit_window_s))
-    sel = select_model(t, curve.adev_dps, curve.edf, window.window_s)
+    sel = select_model(t, curve.adev_dps, curve.edf, window.window_s, sinusoid=sinusoid)
+    if window.source == "data" and sinusoid != "never" and not sel.accepted.describes:
+        got = _stepped_up(curve, window, sinusoid)
+        if got is not None:
+            window, sel = got
     fit = sel.accepted
     terms, gms = {}, []
     for c, p, r in zip(fit.model, fit.params, fit.rel_sigma):

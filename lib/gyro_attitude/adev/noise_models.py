@@ -10,12 +10,21 @@ A model is a sum of Allan variances, each a term's shape times its coefficient s
     rate ramp R               R^2 tau^2 / 2
     Gauss-Markov (sigma, T)   2 sigma^2 h(tau / T) / (tau / T),
                               h(x) = 1 - (3 - 4 e^-x + e^-2x) / (2 x)
+    sinusoid (Omega0, f0)     Omega0^2 (sin^2(pi f0 tau) / (pi f0 tau))^2    (IEEE 952 C.8)
 
 The last is the Allan variance of a first-order Gauss-Markov rate (steady-state standard
 deviation sigma, autocorrelation sigma^2 exp(-|dt| / T)), from its autocorrelation through
 NIST SP 1065 eq. 11 (Xing & Gebre-Egziabher 2008, eq. 11): white rate noise of density
 sqrt(2 sigma^2 T) for tau >> T, a rate random walk of K^2 = 2 sigma^2 / T for tau << T, and
 a hump of height 0.62 sigma at tau = 1.89 T between.
+
+The sinusoid is a rate Omega0 sin(2 pi f0 t + phi) (IEEE Std 952-1997 Annex C.8, a spectral
+line of amplitude Omega0 at f0: a vibration, a pump, a fan, a ripple in the supply): its Allan
+variance rises as (pi f0 tau)^2 Omega0^2 well below tau = 1 / f0, peaks with the deviation
+0.725 Omega0 at tau = 0.371 / f0 (x = pi f0 tau = 1.166, where tan x = 2 x), is zero at every
+multiple of 1 / f0 and falls as Omega0^2 / (pi f0 tau)^2 between them. It is not noise: it is tried only
+when the noise terms cannot describe the curve (select_model's ``sinusoid``), and a model that
+has it names the line.
 
 The fit (fit_model) is weighted least squares on ln AVAR as adev.fit.fit_terms does it:
 minimise sum_i (ln AVAR_hat_i - o_i - ln M_i(theta))^2 / sd_i^2 with o_i, sd_i the mean offset
@@ -39,12 +48,14 @@ describing the curve.
 
 API
 ---
-GM, COMPONENTS, PARAMETERS_PER_COMPONENT, CANDIDATE_MODELS
-    The component names and the models tried.
+GM, SIN, COMPONENTS, PARAMETERS_PER_COMPONENT, CANDIDATE_MODELS, SINUSOID_MODELS
+    The component names and the models tried (the noise models; with a sinusoid).
+SINUSOID_CHOICES
+    When select_model tries the sinusoid's models.
 MAX_REL_SIGMA, MAX_REL_SIGMA_TIME, MIN_SHARE, MAX_CHI2_PER_DOF
     The rules.
-gauss_markov_avar, component_avar
-    Allan variance of a Gauss-Markov term; of any component per its parameters.
+gauss_markov_avar, sinusoid_avar, component_avar
+    Allan variance of a Gauss-Markov term; of a sinusoid; of any component per its parameters.
 ModelFit, fit_model
     One model fitted over a window.
 ModelSelection, select_model
@@ -61,16 +72,18 @@ import numpy as np
 from ..units import DEG, RAD
 from .terms import TERMS, term_avar_shapes
 
-__all__ = ["GM", "COMPONENTS", "PARAMETERS_PER_COMPONENT", "CANDIDATE_MODELS", "MAX_REL_SIGMA",
-           "MAX_REL_SIGMA_TIME", "MIN_SHARE", "MAX_CHI2_PER_DOF", "gauss_markov_avar", "component_avar",
+__all__ = ["GM", "SIN", "COMPONENTS", "PARAMETERS_PER_COMPONENT", "CANDIDATE_MODELS",
+           "SINUSOID_MODELS", "SINUSOID_CHOICES", "MAX_REL_SIGMA", "MAX_REL_SIGMA_TIME",
+           "MIN_SHARE", "MAX_CHI2_PER_DOF", "gauss_markov_avar", "sinusoid_avar", "component_avar",
            "ModelFit", "fit_model", "ModelSelection", "select_model", "model_label"]
 
 GM = "gauss_markov"
+SIN = "sinusoid"
 _POWER = TERMS
-COMPONENTS = _POWER + (GM,)
-PARAMETERS_PER_COMPONENT = {**{t: 1 for t in _POWER}, GM: 2}
+COMPONENTS = _POWER + (GM, SIN)
+PARAMETERS_PER_COMPONENT = {**{t: 1 for t in _POWER}, GM: 2, SIN: 2}
 _SYMBOLS = {"quantization": "Q", "angle_random_walk": "N", "bias_instability": "B",
-            "rate_random_walk": "K", "rate_ramp": "R", GM: "GM"}
+            "rate_random_walk": "K", "rate_ramp": "R", GM: "GM", SIN: "SIN"}
 # the models tried, simplest first: white noise, then one, two or three terms beside it
 _N, _B, _K, _R, _Q = ("angle_random_walk", "bias_instability", "rate_random_walk", "rate_ramp",
                       "quantization")
@@ -81,6 +94,15 @@ CANDIDATE_MODELS = (
     (_N, GM, _K, _R), (_N, GM, GM), (_N, _B, GM, _K),
     (_N, GM, GM, _K),
 )
+# a spectral line beside the noise: the noise models above that can sit under it
+SINUSOID_MODELS = (
+    (_N, SIN), (_N, SIN, _B), (_N, SIN, _K), (_N, SIN, _B, _K), (_N, SIN, GM),
+    (_N, SIN, _K, _R), (_N, SIN, _B, _K, _R), (_N, SIN, GM, _K),
+)
+# when select_model tries SINUSOID_MODELS: "needed" (only when no noise model describes the
+# curve: a line is a deterministic signal, not a noise, and is not invoked while noise alone
+# describes the curve), "always" (beside the noise models, the lowest AIC wins), "never"
+SINUSOID_CHOICES = ("needed", "always", "never")
 # a coefficient counts as determined if the bound on its relative std is at most this (as
 # characterise.MAX_REL_SIGMA: known within a factor e^0.5 at one sigma) ...
 MAX_REL_SIGMA = 0.5
@@ -95,6 +117,16 @@ MAX_CHI2_PER_DOF = 4.0
 MIN_SHARE = 1e-4
 # correlation times tried as starting points, per decade of the window (and a decade beyond it)
 _GRID_PER_DECADE = 4
+# a sinusoid's frequencies tried, per decade: finer, as its curve has zeros at multiples of
+# 1 / f0 that a coarse start misses
+_SIN_GRID_PER_DECADE = 24
+# tau = _SIN_PEAK / f0 is where a sinusoid's Allan variance peaks (x = pi f0 tau with
+# tan x = 2 x)
+_SIN_PEAK = 1.1655611852072112 / math.pi
+# a sinusoid's start: the linear fit reweighted this many times; and the least-squares fit run
+# from this many of the best starts (its curve's zeros give the cost local minima in f0)
+_SIN_REWEIGHTS = 4
+_SIN_LM_STARTS = 3
 _SERIES_BELOW = 1e-2
 
 
@@ -137,12 +169,53 @@ def gauss_markov_avar(taus_s, sigma, correlation_time_s) -> np.ndarray:
     return 2.0 * float(sigma) ** 2 * h / np.where(small, xs, xl)
 
 
+def sinusoid_avar(taus_s, amplitude, frequency_hz) -> np.ndarray:
+    """Allan variance of a sinusoidal rate amplitude sin(2 pi f0 t + phi) (IEEE 952 C.8).
+
+    Parameters
+    ----------
+    taus_s : array_like, shape (n_taus,)
+        Averaging times, s.
+    amplitude : float
+        Omega0, any rate unit (the result is in its square).
+    frequency_hz : float
+        f0, Hz.
+
+    Returns
+    -------
+    ndarray, shape (n_taus,)
+        Omega0^2 (sin^2(pi f0 tau) / (pi f0 tau))^2.
+
+    Examples
+    --------
+    Zero at tau = 1 / f0, the deviation 0.725 Omega0 at its peak, tau = 0.371 / f0:
+
+    >>> from gyro_attitude.adev.noise_models import sinusoid_avar
+    >>> a = sinusoid_avar([1.0, 0.3710096], 1.0, 1.0)
+    >>> round(float(a[0]), 12), round(float(a[1]) ** 0.5, 4)
+    (0.0, 0.7246)
+    """
+    x = math.pi * float(frequency_hz) * np.asarray(taus_s, dtype=float)
+    return float(amplitude) ** 2 * (np.sin(x) ** 2 / x) ** 2
+
+
 def _power_shape(term: str, t: np.ndarray) -> np.ndarray:
     return term_avar_shapes(t, (term,))[term]
 
 
+def _unit_shape(component: str, t: np.ndarray, time_or_freq: float) -> np.ndarray:
+    """A component's Allan variance per unit coefficient squared (for GM and SIN at the given
+    correlation time or frequency; for a power law its shape)."""
+    if component == GM:
+        return gauss_markov_avar(t, 1.0, time_or_freq)
+    if component == SIN:
+        return sinusoid_avar(t, 1.0, time_or_freq)
+    return _power_shape(component, t)
+
+
 def component_avar(component: str, taus_s, params) -> np.ndarray:
-    """Allan variance of one component: params (coefficient,) or (sigma, T_s) for GM.
+    """Allan variance of one component: params (coefficient,), (sigma, T_s) for GM or
+    (amplitude, f0_hz) for SIN.
 
     Examples
     --------
@@ -152,10 +225,10 @@ def component_avar(component: str, taus_s, params) -> np.ndarray:
     array([1.0e-04, 2.5e-05])
     """
     t = np.asarray(taus_s, dtype=float)
-    if component == GM:
-        return gauss_markov_avar(t, params[0], params[1])
-    if component not in _POWER:
+    if component not in COMPONENTS:
         raise ValueError(f"component: unknown {component!r}; allowed: {', '.join(COMPONENTS)}")
+    if component in (GM, SIN):
+        return float(params[0]) ** 2 * _unit_shape(component, t, float(params[1]))
     return float(params[0]) ** 2 * _power_shape(component, t)
 
 
@@ -179,10 +252,11 @@ class ModelFit:
     model : tuple of str
         Its components, in order (GM may appear more than once).
     params : tuple of tuple
-        Per component: (coefficient,) in TERM_UNITS (deg, deg/s, ...) or (sigma_dps, T_s).
+        Per component: (coefficient,) in TERM_UNITS (deg, deg/s, ...), (sigma_dps, T_s) for
+        GM or (amplitude_dps, f0_hz) for SIN.
     rel_sigma : tuple of tuple
-        Per component and parameter: the bound on the parameter's relative std (for T, the std
-        of ln T), widened by ``widening``.
+        Per component and parameter: the bound on the parameter's relative std (for T and f0,
+        the std of their logarithm), widened by ``widening``.
     widening : float
         sqrt(chi2 / dof) where it exceeds 1, else 1.
     chi2, dof, chi2_per_dof, aic : float
@@ -237,42 +311,87 @@ def _offset_sd(edf):
     return special.digamma(e / 2.0) - np.log(e / 2.0), np.sqrt(special.polygamma(1, e / 2.0))
 
 
-def _ln_model(model, t, theta):
-    """ln of the model's AVAR (SI) and its parts, for parameters theta (logs)."""
+def _parts(model, t, theta) -> list:
+    """Each component's Allan variance (SI) for parameters theta (logs: of each coefficient
+    squared, and of each GM's T or SIN's f0 after its coefficient)."""
     parts, k = [], 0
     for c in model:
-        if c == GM:
-            s2, big_t = math.exp(theta[k]), math.exp(theta[k + 1])
-            parts.append(gauss_markov_avar(t, math.sqrt(s2), big_t))
+        if c in (GM, SIN):
+            parts.append(math.exp(theta[k]) * _unit_shape(c, t, math.exp(theta[k + 1])))
             k += 2
         else:
             parts.append(math.exp(theta[k]) * _power_shape(c, t))
             k += 1
-    total = np.sum(parts, axis=0)
+    return parts
+
+
+def _ln_model(model, t, theta):
+    """ln of the model's AVAR (SI) for parameters theta (logs)."""
+    total = np.sum(_parts(model, t, theta), axis=0)
     return np.log(np.maximum(total, 1e-300))
 
 
-def _start(model, t, v, w, gm_times):
-    """Non-negative linear fit of the variances for fixed correlation times: theta, cost."""
+def _start(model, t, v, w, times):
+    """Non-negative linear fit of the variances for fixed correlation times and frequencies
+    (``times``, one per GM or SIN in order): theta. Weighted by the data's variances v (a
+    relative fit, the linearisation of the log residuals about the data); for a model with a
+    sinusoid, whose curve has zeros where that linearisation fails, reweighted by the fitted
+    model's variances and fitted again, _SIN_REWEIGHTS times."""
     from scipy.optimize import nnls
     cols, k = [], 0
     for c in model:
-        if c == GM:
-            cols.append(gauss_markov_avar(t, 1.0, gm_times[k]))
+        if c in (GM, SIN):
+            cols.append(_unit_shape(c, t, times[k]))
             k += 1
         else:
             cols.append(_power_shape(c, t))
-    a = np.stack(cols, axis=1) / v[:, None]
-    coef, _ = nnls(a * np.sqrt(w)[:, None], np.sqrt(w))
-    scale = np.max(v[:, None] / np.stack(cols, axis=1), axis=0)
+    shapes = np.stack(cols, axis=1)
+    ref = v
+    for _ in range(1 + (_SIN_REWEIGHTS if SIN in model else 0)):
+        coef, _ = nnls(shapes / ref[:, None] * np.sqrt(w)[:, None], v / ref * np.sqrt(w))
+        ref = np.maximum(shapes @ coef, 1e-300)
+    # a coefficient nnls set to zero starts at 1e-6 of a scale: for a noise term the largest
+    # coefficient its shape needs to reach the data anywhere; for a sinusoid, whose shape has
+    # zeros, the smallest (where it would reach the data at its peak)
+    ratio = v[:, None] / np.maximum(shapes, 1e-300)
+    scale = np.where([c == SIN for c in model], np.min(ratio, axis=0), np.max(ratio, axis=0))
     coef = np.maximum(coef, 1e-6 * scale)
     theta, k = [], 0
     for j, c in enumerate(model):
         theta.append(math.log(coef[j]))
-        if c == GM:
-            theta.append(math.log(gm_times[k]))
+        if c in (GM, SIN):
+            theta.append(math.log(times[k]))
             k += 1
     return np.array(theta)
+
+
+def _starts(model, t) -> list:
+    """Starting correlation times and frequencies, one tuple per start: GM's T on a grid from a
+    decade below the window to a decade above (increasing, at least a factor 3 apart, for two
+    GM terms), SIN's f0 where its peak (tau = _SIN_PEAK / f0) lies on a finer grid over the
+    window."""
+    span = math.log10(100.0 * t[-1] / t[0])
+    lo, hi = math.log(t[0] / 10.0), math.log(t[-1] * 10.0)
+    grid = np.exp(np.linspace(lo, hi, int(_GRID_PER_DECADE * span) + 1))
+    sin_grid = _SIN_PEAK / np.exp(np.linspace(math.log(t[0]), math.log(t[-1]),
+                                              int(_SIN_GRID_PER_DECADE
+                                                  * math.log10(t[-1] / t[0])) + 1))
+    n_gm = model.count(GM)
+    if n_gm == 0:
+        gm = [()]
+    elif n_gm == 1:
+        gm = [(g,) for g in grid]
+    else:
+        gm = [(g1, g2) for i, g1 in enumerate(grid) for g2 in grid[i + 1:] if g2 >= 3.0 * g1]
+    if SIN not in model:
+        return gm
+    # the GM and SIN values in the model's order of its two-parameter components
+    out = []
+    for g in gm:
+        for f in sin_grid:
+            it = iter(g)
+            out.append(tuple(f if c == SIN else next(it) for c in model if c in (GM, SIN)))
+    return out
 
 
 def fit_model(taus_s, adev_dps, edf, model, window_s) -> ModelFit:
@@ -322,38 +441,27 @@ def fit_model(taus_s, adev_dps, edf, model, window_s) -> ModelFit:
     if t.size < n_par:
         raise ValueError(f"window_s: {t.size} averaging times in [{lo:g}, {hi:g}] s for "
                          f"{n_par} parameters of {model_label(model)}")
-    n_gm = model.count(GM)
 
     def resid(theta):
         return (y - _ln_model(model, t, theta)) / sd
 
-    # starting points: correlation times on a grid from a decade below the window to a decade
-    # above, increasing for two or more GM terms
-    grid = np.exp(np.linspace(math.log(t[0] / 10.0), math.log(t[-1] * 10.0),
-                              int(_GRID_PER_DECADE * math.log10(100.0 * t[-1] / t[0])) + 1))
-    if n_gm == 0:
-        starts = [()]
-    elif n_gm == 1:
-        starts = [(g,) for g in grid]
-    else:
-        starts = [(g1, g2) for i, g1 in enumerate(grid) for g2 in grid[i + 1:]
-                  if g2 >= 3.0 * g1][::1]
+    starts = _starts(model, t)
     v = np.exp(y)
-    best = None
+    tried = []
     for s in starts:
         th = _start(model, t, v, w, s)
-        c = float(np.sum(resid(th) ** 2))
-        if best is None or c < best[0]:
-            best = (c, th)
-    th0 = best[1]
-    bound_lo, bound_hi = th0 - 60.0, th0 + 60.0
-    for k, c in enumerate(_flat_kinds(model)):
-        if c == "time":
-            # a correlation time stays within a factor 1000 of the window's ends
-            bound_lo[k], bound_hi[k] = math.log(t[0] / 1000.0), math.log(t[-1] * 1000.0)
-    th0 = np.clip(th0, bound_lo + 1e-9, bound_hi - 1e-9)
-    sol = least_squares(resid, th0, bounds=(bound_lo, bound_hi), method="trf", x_scale=1.0,
-                        xtol=1e-12, ftol=1e-12, gtol=1e-12, max_nfev=2000)
+        tried.append((float(np.sum(resid(th) ** 2)), th))
+    # the best start (the first of equal costs); for a sinusoid the best few, each refined
+    order = sorted(range(len(tried)), key=lambda i: tried[i][0])
+    sol = None
+    for i in order[:_SIN_LM_STARTS if SIN in model else 1]:
+        bound_lo, bound_hi = _bounds(model, t, tried[i][1])
+        th0 = np.clip(tried[i][1], bound_lo + 1e-9, bound_hi - 1e-9)
+        got = least_squares(resid, th0, bounds=(bound_lo, bound_hi), method="trf", x_scale=1.0,
+                            xtol=1e-12, ftol=1e-12, gtol=1e-12, max_nfev=2000)
+        if sol is None or got.cost < sol[0].cost:
+            sol = (got, bound_lo, bound_hi)
+    sol, bound_lo, bound_hi = sol
     theta = sol.x
     r = resid(theta)
     chi2 = float(np.sum(r * r))
@@ -373,7 +481,7 @@ def fit_model(taus_s, adev_dps, edf, model, window_s) -> ModelFit:
     params, rels, k = [], [], 0
     determined = bool(np.all(shares >= MIN_SHARE)) and not bool(np.any(pinned))
     for c in model:
-        if c == GM:
+        if c in (GM, SIN):
             sig = math.sqrt(math.exp(theta[k])) * RAD
             big_t = math.exp(theta[k + 1])
             rs, rt = 0.5 * bound[k], bound[k + 1]
@@ -394,6 +502,20 @@ def fit_model(taus_s, adev_dps, edf, model, window_s) -> ModelFit:
                     describes=bool(describes), residuals=r)
 
 
+def _bounds(model, t, th0) -> tuple:
+    """(lower, upper) bounds of theta about a start: each coefficient's log within 60 of the
+    start's, a correlation time within a factor 1000 of the window's ends, a line's peak
+    (tau = _SIN_PEAK / f0) inside the window (outside, the curve holds only a side of its
+    hump, which mimics a power law or a filter's ringing)."""
+    lo, hi = th0 - 60.0, th0 + 60.0
+    for k, c in enumerate(_flat_kinds(model)):
+        if c == "time":
+            lo[k], hi[k] = math.log(t[0] / 1000.0), math.log(t[-1] * 1000.0)
+        elif c == "frequency":
+            lo[k], hi[k] = math.log(_SIN_PEAK / t[-1]), math.log(_SIN_PEAK / t[0])
+    return lo, hi
+
+
 def _jacobian(resid, theta, lo, hi) -> np.ndarray:
     """The residuals' Jacobian at theta by central differences, each step eps^(1/3) of the
     parameter's scale (kept within its bounds): truncation and rounding both near 1e-11
@@ -411,23 +533,15 @@ def _jacobian(resid, theta, lo, hi) -> np.ndarray:
 
 def _shares(model, t, theta) -> np.ndarray:
     """Each component's largest share of the model's Allan variance over the taus."""
-    parts, k = [], 0
-    for c in model:
-        if c == GM:
-            parts.append(gauss_markov_avar(t, math.sqrt(math.exp(theta[k])),
-                                           math.exp(theta[k + 1])))
-            k += 2
-        else:
-            parts.append(math.exp(theta[k]) * _power_shape(c, t))
-            k += 1
-    parts = np.array(parts)
+    parts = np.array(_parts(model, t, theta))
     return np.max(parts / np.sum(parts, axis=0), axis=1)
 
 
 def _flat_kinds(model):
+    kinds = {GM: ["coef", "time"], SIN: ["coef", "frequency"]}
     out = []
     for c in model:
-        out += ["coef", "time"] if c == GM else ["coef"]
+        out += kinds.get(c, ["coef"])
     return out
 
 
@@ -451,7 +565,8 @@ class ModelSelection:
     reason: str
 
 
-def select_model(taus_s, adev_dps, edf, window_s, candidates=CANDIDATE_MODELS) -> ModelSelection:
+def select_model(taus_s, adev_dps, edf, window_s, candidates=CANDIDATE_MODELS,
+                 sinusoid: str = "needed") -> ModelSelection:
     """Fit every candidate over the window; accept the simplest that describes the curve.
 
     Parameters
@@ -460,10 +575,18 @@ def select_model(taus_s, adev_dps, edf, window_s, candidates=CANDIDATE_MODELS) -
     window_s : (float, float)
     candidates : sequence of model tuples
         Default CANDIDATE_MODELS.
+    sinusoid : {"needed", "always", "never"}
+        When SINUSOID_MODELS are fitted beside the candidates: only when no candidate
+        describes the curve (default), always, or never.
 
     Returns
     -------
     ModelSelection
+
+    Raises
+    ------
+    ValueError
+        Naming sinusoid, or window_s when it holds too few taus for any model.
 
     Examples
     --------
@@ -474,18 +597,27 @@ def select_model(taus_s, adev_dps, edf, window_s, candidates=CANDIDATE_MODELS) -
     >>> sel.accepted.label, round(sel.accepted.params[0][0], 3)
     ('N', 0.01)
     """
-    fits = []
-    for m in candidates:
-        n_par = sum(PARAMETERS_PER_COMPONENT[c] for c in m)
-        t = np.asarray(taus_s, dtype=float)
-        n_in = int(np.sum((t >= window_s[0] * (1 - 1e-12)) & (t <= window_s[1] * (1 + 1e-12))))
-        if n_in <= n_par:
-            continue
-        fits.append(fit_model(taus_s, adev_dps, edf, m, window_s))
+    if sinusoid not in SINUSOID_CHOICES:
+        raise ValueError(f"sinusoid: must be one of {', '.join(SINUSOID_CHOICES)}, got "
+                         f"{sinusoid!r}")
+    t = np.asarray(taus_s, dtype=float)
+    n_in = int(np.sum((t >= window_s[0] * (1 - 1e-12)) & (t <= window_s[1] * (1 + 1e-12))))
+
+    def fitted(models):
+        return [fit_model(taus_s, adev_dps, edf, m, window_s) for m in models
+                if n_in > sum(PARAMETERS_PER_COMPONENT[c] for c in m)]
+
+    fits = fitted(candidates)
+    good = [f for f in fits if f.determined and f.describes]
+    line = ""
+    if sinusoid == "always" or (sinusoid == "needed" and not good):
+        fits += fitted(SINUSOID_MODELS)
+        good = [f for f in fits if f.determined and f.describes]
+        if sinusoid == "needed":
+            line = "; no noise model describes the curve, so a sinusoid was tried beside them"
     if not fits:
         raise ValueError(f"window_s: too few averaging times in [{window_s[0]:g}, "
                          f"{window_s[1]:g}] s for any model")
-    good = [f for f in fits if f.determined and f.describes]
     if good:
         best = min(good, key=lambda f: (f.aic, f.n_params))
         simplest = min(f.n_params for f in good)
@@ -495,10 +627,10 @@ def select_model(taus_s, adev_dps, edf, window_s, candidates=CANDIDATE_MODELS) -
         reason = (f"{best.label}: of the models whose every term is determined and that "
                   f"describe the curve (chi2/dof <= {MAX_CHI2_PER_DOF:g}), the lowest AIC "
                   f"(chi2 + 2 k = {best.aic:.4g}, chi2/dof {best.chi2_per_dof:.3g}, "
-                  f"{best.n_params} parameters){more}")
+                  f"{best.n_params} parameters){more}{line}")
         return ModelSelection(tuple(fits), best, reason)
     det = [f for f in fits if f.determined] or fits
     best = min(det, key=lambda f: f.aic)
     reason = (f"no model tried describes the curve (the best, {best.label}, has chi2/dof "
-              f"{best.chi2_per_dof:.3g} > {MAX_CHI2_PER_DOF:g})")
+              f"{best.chi2_per_dof:.3g} > {MAX_CHI2_PER_DOF:g}){line}")
     return ModelSelection(tuple(fits), best, reason)

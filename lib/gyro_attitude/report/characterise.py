@@ -121,6 +121,16 @@ def grade_text(floor_dps: float) -> str:
     raise AssertionError("GRADES ends at infinity")
 
 
+def sinusoid_text(values, unit: str, scale: float = 1.0) -> str:
+    """A sinusoid of the accepted model in words: its line's frequency and amplitude (times
+    ``scale``, in ``unit``) with their intervals, and that the budget does not carry it."""
+    amp, f0 = values
+    return (f"sinusoid (IEEE 952 C.8): a line at {_v(f0.value)} Hz [{_v(f0.low)}, "
+            f"{_v(f0.high)}] of amplitude {_v(amp.value * scale)} {unit} "
+            f"[{_v(amp.low * scale)}, {_v(amp.high * scale)}]: a periodic signal (a vibration, "
+            f"a supply's ripple), not noise; the budget does not carry it")
+
+
 def model_text(c: Characterisation, a: AxisCharacterisation) -> list:
     """The accepted noise model of one axis in words, one line each (none without a model)."""
     m = a.model
@@ -132,7 +142,7 @@ def model_text(c: Characterisation, a: AxisCharacterisation) -> list:
     if not f.describes:
         lines.append(f"  {m.advice}")
     for t, vals in m.terms.items():
-        if t == "gauss_markov":
+        if t in ("gauss_markov", "sinusoid"):
             continue
         v = vals[0]
         lines.append(f"    {TERM_LABELS[t]}: {_v(v.value)} {TERM_UNITS[t]} [{_v(v.low)}, "
@@ -141,6 +151,8 @@ def model_text(c: Characterisation, a: AxisCharacterisation) -> list:
         lines.append(f"    Gauss-Markov: sigma {_v(sg.value)} deg/s [{_v(sg.low)}, "
                      f"{_v(sg.high)}], correlation time {_v(tt.value)} s [{_v(tt.low)}, "
                      f"{_v(tt.high)}]")
+    if "sinusoid" in m.terms:
+        lines.append(f"    {sinusoid_text(m.terms['sinusoid'], 'deg/s')}")
     if f.widening > 1:
         lines.append(f"    intervals widened by sqrt(chi2/dof) = {f.widening:.3g}")
     lines.append(f"  bias instability: {m.bias_instability.reason}")
@@ -398,6 +410,9 @@ def _model_terms(c, a, m, values: dict, estimates: dict, notes: list):
     notes.append(f"bias instability: {m.bias_instability.reason}"
                  + ("" if "bias_instability" in m.terms else
                     "; the budget carries it as the Gauss-Markov terms above"))
+    if "sinusoid" in m.terms:
+        notes.append(sinusoid_text(m.terms["sinusoid"], "deg/s")
+                     + " (named here, left out of the datasheet's terms)")
     if "rate_ramp" in m.terms:
         notes.append(f"{TERM_LABELS['rate_ramp']} {_v(m.terms['rate_ramp'][0].value)} "
                      f"{TERM_UNITS['rate_ramp']}: the gyro model has no such term, named here "

@@ -35,6 +35,7 @@ import math
 from dataclasses import dataclass
 
 from ..units import DEG
+from .characterise import sinusoid_text
 
 __all__ = ["KalibrTerms", "imu_yaml", "gyro_terms", "accel_terms", "accel_lines"]
 
@@ -192,6 +193,8 @@ def accel_lines(c, to_ms2: float) -> list:
                              f"{v.high * f:.4g}]")
         for sg, tt in m.gauss_markov:
             parts.append(f"Gauss-Markov sigma {sg.value * f:.4g} m/s^2, T {tt.value:.4g} s")
+        if "sinusoid" in m.terms:
+            parts.append(sinusoid_text(m.terms["sinusoid"], "m/s^2", f))
         bi = m.bias_instability
         parts.append(f"Allan floor {bi.allan_min_dps * f:.4g} m/s^2 at {bi.allan_min_tau_s:.4g} s"
                      + (" (at the last tau: a bound)" if bi.at_edge else ""))
