@@ -195,11 +195,16 @@ def test_fit_recovers_an_exact_sinusoid_beside_the_noise():
     n, amp, f0, b, k = 0.02, 0.05, 0.56, 0.004, 5e-4
     avar = (n ** 2 / t + sinusoid_avar(t, amp, f0) + (2 * math.log(2) / math.pi) * b ** 2
             + k ** 2 * t / 3)
-    f = fit_model(t, np.sqrt(avar), np.full(t.size, 1e6),
-                  ("angle_random_walk", SIN, "bias_instability", "rate_random_walk"), (0.1, 1e3))
-    got = [f.params[0][0], *f.params[1], f.params[2][0], f.params[3][0]]
-    assert_allclose(got, [n, amp, f0, b, k], rtol=1e-6)
-    assert f.chi2 < 1e-8 and f.determined
+    model = ("angle_random_walk", SIN, "bias_instability", "rate_random_walk")
+    # the edf of a 2.8 h record at 100 Hz (3 sd of ln AVAR ~ 1e6 sample means at 0.1 s, a few
+    # at 1000 s) and a flat one
+    for edf in (np.maximum(1e6 * 0.01 / t * (1 - t / 1e4), 3.0), np.full(t.size, 1e6)):
+        # the curve as its expected log: E[ln AVAR_hat] = ln AVAR + digamma(e/2) - ln(e/2)
+        adev = np.sqrt(avar * np.exp(digamma(edf / 2) - np.log(edf / 2)))
+        f = fit_model(t, adev, edf, model, (0.1, 1e3))
+        got = [f.params[0][0], *f.params[1], f.params[2][0], f.params[3][0]]
+        assert_allclose(got, [n, amp, f0, b, k], rtol=1e-6)
+        assert f.chi2 < 1e-8 and f.determined
 
 
 def test_a_line_outside_the_window_is_not_determined():
