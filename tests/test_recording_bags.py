@@ -288,6 +288,7 @@ def _direct_and_rosbags(monkeypatch, path, chunk, **kw):
     direct = list(src.factory())
     fast = list(fast)
     monkeypatch.setattr(bags, "_sqlite_files", lambda *args: None)
+    monkeypatch.setattr(bags, "_ros2_direct", lambda *args: None)
     ref = list(bag_source(path, None, kw.get("topic"), chunk).factory())
     return direct, ref, bool(taken), gathered, fast
 
@@ -370,16 +371,19 @@ def test_ros2_mcap_read_by_rosbags(tmp_path, monkeypatch):
     assert_array_equal(np.concatenate([x for _, x in direct]).view(np.int64), w.view(np.int64))
 
 
-@pytest.mark.parametrize("ros, opened", [(1, 0), (2, 1)])
-def test_bag_opened_once_per_pass_and_closed(tmp_path, monkeypatch, ros, opened):
+@pytest.mark.parametrize("ros, storage, opened", [(1, None, 0), (2, "SQLITE3", 0),
+                                                  (2, "MCAP", 2)])
+def test_bag_opened_once_per_pass_and_closed(tmp_path, monkeypatch, ros, storage, opened):
     # open_recording and a read: rosbags never opens a ROS 1 bag (its index and chunks read
-    # directly); a ROS 2 sqlite bag once (its rows then queried directly); every reader
-    # closed, also one no factory call took
+    # directly) nor a plain ROS 2 sqlite bag (its metadata.yaml, topics table and rows read
+    # directly); an MCAP bag once per pass (bag_source's reader taken by the checking pass's
+    # factory call, the read's own); every reader closed, also one no factory call took
     import gc
     from rosbags.highlevel import AnyReader
     t = 1_717_000_000_000_000_000 + 10_000_000 * np.arange(30)
     w = np.random.default_rng(7).normal(0.0, 1e-3, (30, 3))
-    path = _write_bag(tmp_path / ("imu.bag" if ros == 1 else "imu"), ros, t, w)
+    path = _write_bag(tmp_path / ("imu.bag" if ros == 1 else "imu"), ros, t, w,
+                      storage=storage or "SQLITE3")
     counts = {"open": 0, "close": 0}
     for name in counts:
         def counted(self, _f=getattr(AnyReader, name), _name=name):
@@ -390,7 +394,7 @@ def test_bag_opened_once_per_pass_and_closed(tmp_path, monkeypatch, ros, opened)
     assert_array_equal(r.read().view(np.int64), w.view(np.int64))
     assert counts == {"open": opened, "close": opened}
     src = bag_source(path, None, None, 8)                  # never read
-    again = opened + (ros == 2)
+    again = opened + (storage == "MCAP")
     assert counts["open"] == again
     del src
     gc.collect()

@@ -149,9 +149,14 @@ def bag_source(path: str, columns, topic, chunk: int) -> Source:
 
     handed = []                              # the reader opened here, for the first factory call
     ros1 = _ros1_direct(bag, chosen) if bag.suffix == ".bag" else None
+    ros2 = _ros2_direct(bag, chosen, store) if ros1 is None and bag.is_dir() else None
     if ros1 is not None:                     # ROS 1: read directly, rosbags not opened
         topic, types, index, plan, stamps = ros1
         files, stamped = None, bool(stamps.any())
+    elif ros2 is not None:                   # ROS 2 sqlite: opened directly, rosbags not opened
+        topic, files, first = ros2
+        types = store
+        stamped = _stamped(first, None, store.fielddefs, store.deserialize_cdr, True)
     else:
         try:
             with ExitStack() as stack:
@@ -160,7 +165,9 @@ def bag_source(path: str, columns, topic, chunk: int) -> Source:
                                        if c.msgtype == IMU_MSGTYPE}))
                 conns = [c for c in r.connections if c.topic == topic]
                 first = list(islice(r.messages(connections=conns), 1000))
-                stamped = _stamped(first, r) if first else None
+                stamped = (_stamped([raw for _, _, raw in first], [c.msgtype for c, _, _ in first],
+                                    r.typestore.fielddefs, r.deserialize, r.is2)
+                           if first else None)
                 files = _sqlite_files(r, conns, topic)
                 types = r.typestore              # the bag's types, kept past the closing
                 if files is None and first:      # left open for the first factory call
@@ -178,10 +185,17 @@ def bag_source(path: str, columns, topic, chunk: int) -> Source:
         return t, block[1][:, idx]
 
     def factory():
+        done = 0                                 # messages read directly
         if files is not None:                    # ROS 2 sqlite: the rows read directly
-            for received, raws in _sqlite_rows(files, chunk, types.fielddefs):
-                yield arrays(received, raws, None, types.deserialize_cdr, True)
-            return
+            try:
+                for received, raws in _sqlite_rows(files, chunk, types.fielddefs):
+                    t, x = arrays(received, raws, None, types.deserialize_cdr, True)
+                    done += len(t)
+                    yield t, x
+                return
+            except _Miscounted as e:             # metadata.yaml's count not the file's
+                if done:
+                    raise ValueError(f"{path}: {e}") from None
         done = 0                                 # messages read directly
         if ros1 is not None:                     # ROS 1: the chunks read directly
             try:
@@ -213,15 +227,15 @@ def bag_source(path: str, columns, topic, chunk: int) -> Source:
                    f"{when} of topic {topic!r}")
 
 
-def _stamped(first, r) -> bool:
-    """Whether any of ``first`` (an open AnyReader ``r``'s (connection, time, raw) messages) has a
+def _stamped(raws, msgtypes, fielddefs, deserialize, cdr) -> bool:
+    """Whether any of the raw messages ``raws`` (their types ``msgtypes``; None: all Imu) has a
     header stamp not zero: read by the fast path (a stamp not zero in ns is a (sec, nanosec) not
-    zero); when those are all zero, by rosbags' deserialisation of every one (the question is of
-    sec and nanosec)."""
-    stamps = _imu_columns([raw for _, _, raw in first], [c.msgtype for c, _, _ in first],
-                          r.typestore.fielddefs, r.deserialize, r.is2)[0]
-    return bool(stamps.any()) or any(m.header.stamp.sec or m.header.stamp.nanosec for m in
-                                     (r.deserialize(raw, c.msgtype) for c, _, raw in first))
+    zero); when those are all zero, by rosbags' deserialisation (``deserialize(raw, msgtype)``)
+    of every one (the question is of sec and nanosec)."""
+    stamps = _imu_columns(raws, msgtypes, fielddefs, deserialize, cdr)[0]
+    return bool(stamps.any()) or any(
+        m.header.stamp.sec or m.header.stamp.nanosec for m in
+        (deserialize(raw, m) for m, raw in zip(msgtypes or [IMU_MSGTYPE] * len(raws), raws)))
 
 
 def _imu_columns(raws, msgtypes, fielddefs, deserialize, cdr) -> tuple:
@@ -253,7 +267,7 @@ def _imu_columns(raws, msgtypes, fielddefs, deserialize, cdr) -> tuple:
 
 
 def _sqlite_files(r, conns, topic) -> list | None:
-    """[(.db3 file, topic ids, message count)] of an open AnyReader's sqlite storage, in the
+    """[(.db3 file, topic ids, message count, True: the count is sqlite's)] of an open AnyReader's sqlite storage, in the
     order rosbags reads its files; None (rosbags reads the messages then) for a ROS 1 bag, an
     MCAP or compressed bag, a topic of another type in a file, or counts that do not agree with
     rosbags' connections. Reads rosbags' storage objects (``storage``, ``storages``, ``path``,
@@ -271,7 +285,7 @@ def _sqlite_files(r, conns, topic) -> list | None:
         if any(c.msgtype != IMU_MSGTYPE or c.ext.serialization_format != "cdr" for c in mine):
             return None
         files.append((Path(s.path).absolute(), tuple(c.id for c in mine),
-                      sum(c.msgcount for c in mine)))
+                      sum(c.msgcount for c in mine), True))
         count += files[-1][2]
     if any(c.msgtype != IMU_MSGTYPE for c in conns) or count != sum(c.msgcount for c in conns):
         return None
@@ -284,9 +298,12 @@ def _sqlite_rows(files, chunk: int, fielddefs: dict):
     index holds them), the files one after another (as rosbags reads them). Through apsw, the
     sqlite binding rosbags itself reads with (opened as it does: read-only, immutable). A file
     whose messages _sqlite_gathered takes yields _Gathered blocks; any other its rows, a few
-    thousand per fetch (fewer live row tuples for the garbage collector)."""
+    thousand per fetch (fewer live row tuples for the garbage collector). A file whose count is
+    metadata.yaml's (not checked: sqlite's) is counted before its rows are yielded: by the
+    gathering, or (read row by row) by a count of its rows; a count not metadata.yaml's raises
+    _Miscounted."""
     import apsw
-    for file, ids, count in files:
+    for file, ids, count, checked in files:
         if not ids:
             continue
         con = apsw.Connection(file.as_uri() + "?immutable=1",
@@ -300,6 +317,11 @@ def _sqlite_rows(files, chunk: int, fielddefs: dict):
                     yield received[lo:lo + chunk], _Gathered(con, rowids[lo:lo + chunk],
                                                              rows[lo:lo + chunk], at)
                 continue
+            held = (count if checked else
+                    con.execute(f"SELECT count(*) FROM messages WHERE {mine}", ids).fetchone()[0])
+            if held != count:
+                raise _Miscounted(f"metadata.yaml counts {count} messages of the topic, "
+                                  f"{file.name} holds {held}")
             rows = con.execute(f"SELECT timestamp, data FROM messages WHERE {mine} "
                                f"ORDER BY timestamp, id", ids)
             while True:
@@ -314,6 +336,102 @@ def _sqlite_rows(files, chunk: int, fielddefs: dict):
                 yield received, raws
         finally:
             con.close()
+
+
+class _Miscounted(Exception):
+    """A .db3 file holds another count of the topic's messages than its bag's metadata.yaml."""
+
+
+def _ros2_direct(bag: Path, chosen, store):
+    """(topic, [(.db3 file, topic ids, metadata.yaml's message count, False)], raw data of the
+    first 1000 messages in rosbags' order) of a plain ROS 2 sqlite bag directory, opened without
+    rosbags (no scan of its messages); ``chosen(imu topics)`` names the topic (or raises
+    ValueError), ``store`` is the typestore rosbags defaults to (ROS 2 Humble's).
+
+    What rosbags' opening gives, read where it lies without a scan: the topics, their types and
+    message counts from metadata.yaml (rosbags' own connections), the .db3 file's topic ids from
+    its topics table (matched to them as rosbags matches: name, type, serialization format,
+    QoS profiles, digest), the first messages through the timestamp index. The types are
+    ``store``'s: the bag's own definitions (which rosbags would read instead) must give
+    sensor_msgs/msg/Imu the RIHS01 hash of ``store``'s. None (rosbags opens the bag) for
+    anything else: not one uncompressed sqlite3 file, a metadata.yaml rosbags would refuse or
+    that is not read, a database schema or a topic row not as above, a definition of the Imu
+    type of another hash or of no known encoding, a topic of another type too."""
+    import apsw
+    from rosbags.rosbag2 import ReaderError
+    from rosbags.rosbag2.metadata import parse_qos
+    from ruamel.yaml import YAML
+    from pathlib import PurePath
+    try:
+        info = YAML(typ="safe").load((bag / "metadata.yaml").read_text())[
+            "rosbag2_bagfile_information"]
+        paths = info["relative_file_paths"]
+        mode = info.get("compression_mode") or ""
+        if (info["version"] > 9 or info["storage_identifier"] != "sqlite3" or len(paths) != 1
+                or mode.lower() not in ("", "none")):
+            return None
+        topics = [(x["topic_metadata"], int(x["message_count"]))
+                  for x in info["topics_with_message_count"]]
+        if any(m["serialization_format"] != "cdr" for m, _ in topics):
+            return None
+        file = (bag / PurePath(paths[0]).name).absolute()
+        imu = sorted({m["name"] for m, _ in topics if m["type"] == IMU_MSGTYPE})
+        qos = {id(m): parse_qos(m.get("offered_qos_profiles", [])) for m, _ in topics}
+    except Exception:                        # a metadata.yaml rosbags reports on, or refuses
+        return None
+    if file.suffix != ".db3" or not file.is_file():
+        return None
+    topic = chosen(imu)
+    mine = [(m, n) for m, n in topics if m["name"] == topic]
+    if any(m["type"] != IMU_MSGTYPE for m, _ in mine):
+        return None
+    digest = store.hash_rihs01(IMU_MSGTYPE)
+    try:
+        con = apsw.Connection(file.as_uri() + "?immutable=1",
+                              flags=apsw.SQLITE_OPEN_READONLY | apsw.SQLITE_OPEN_URI)
+    except apsw.Error:
+        return None
+    try:
+        tables = {name for name, in con.execute(
+            "SELECT name FROM sqlite_master WHERE type = 'table'")}
+        if not {"messages", "topics", "schema"} <= tables:
+            return None
+        schema = (con.execute("SELECT schema_version FROM schema").fetchone() or (-1,))[0]
+        if schema < 4 or "message_definitions" not in tables:
+            return None                      # older schemas: rosbags' opening
+        defs = {}
+        for name, encoding, known in con.execute(
+                "SELECT topic_type, encoding, type_description_hash FROM message_definitions "
+                "ORDER BY id"):
+            defs.setdefault(name, (encoding, known))
+        defined = {m["type"] for m, _ in topics} & set(defs)
+        if any(defs[t][0] not in ("ros2msg", "ros2idl") for t in defined):
+            return None
+        if defined and (defs.get(IMU_MSGTYPE, (None, None))[1] != digest or any(
+                m.get("type_description_hash", "") not in ("", digest) for m, _ in mine)):
+            return None                      # the bag's Imu may not be store's
+        ids = []
+        for cid, name, msgtype, fmt, profiles, known in con.execute(
+                "SELECT id, name, type, serialization_format, offered_qos_profiles, "
+                "type_description_hash FROM topics WHERE name = ?", (topic,)):
+            if msgtype != IMU_MSGTYPE or fmt != "cdr" or not any(
+                    qos[id(m)] == parse_qos(profiles) and (
+                        not known or not m.get("type_description_hash")
+                        or known == m["type_description_hash"]) for m, _ in mine):
+                return None                  # a row rosbags would not match to the topic
+            ids.append(cid)
+        if not ids:
+            return None
+        first = [raw for raw, in con.execute(
+            f"SELECT data FROM messages WHERE topic_id IN ({','.join('?' * len(ids))}) "
+            "ORDER BY timestamp, id LIMIT 1000", ids)]
+    except (apsw.Error, ReaderError, ValueError, TypeError, KeyError):
+        return None                          # a database or QoS profile rosbags reports on
+    finally:
+        con.close()
+    if not first:
+        raise ValueError(f"{bag}: topic {topic!r} holds no message")
+    return topic, [(file, tuple(ids), sum(n for _, n in mine), False)], first
 
 
 # the most bytes _sqlite_gathered holds of one file (a message's gathered bytes and 48 for its
