@@ -66,6 +66,7 @@ bag_source
 
 from __future__ import annotations
 
+import functools
 import weakref
 from contextlib import ExitStack
 from itertools import islice
@@ -118,12 +119,10 @@ def bag_source(path: str, columns, topic, chunk: int) -> Source:
     cannot be read as a ROS bag (Unrecognized storage format '.csv')
     """
     from rosbags.highlevel import AnyReader, AnyReaderError
-    from rosbags.typesys import Stores, get_typestore
-
     bag = Path(path)
     if bag.suffix in (".db3", ".mcap") and (bag.parent / "metadata.yaml").exists():
         bag = bag.parent                     # a ROS 2 bag is its directory
-    store = get_typestore(Stores.ROS2_HUMBLE)
+    store = _humble()
 
     def reader():
         return AnyReader([bag], default_typestore=store)
@@ -225,6 +224,14 @@ def bag_source(path: str, columns, topic, chunk: int) -> Source:
                    "sensor_msgs/Imu defines angular_velocity in rad/s", None,
                    f"{topic} {when}", "ns", "ROS time stamps are in ns", factory,
                    f"{when} of topic {topic!r}")
+
+
+@functools.cache
+def _humble():
+    """rosbags' ROS 2 Humble typestore, one for the process: its compiled deserialisers kept
+    (a new one compiles sensor_msgs/Imu's again, some 15 ms); never registered into here."""
+    from rosbags.typesys import Stores, get_typestore
+    return get_typestore(Stores.ROS2_HUMBLE)
 
 
 def _stamped(raws, msgtypes, fielddefs, deserialize, cdr) -> bool:
@@ -482,9 +489,12 @@ def _sqlite_gathered(con, mine: str, ids, count: int, fielddefs: dict):
         return None
     if len(received) != n or len(rowids) != n or len(blob) != n * len(at):
         return None
+    rows = np.frombuffer(blob, dtype=np.uint8).reshape(n, len(at))
+    dt, di = np.diff(received), np.diff(rowids)
+    if ((dt > 0) | (dt == 0) & (di > 0)).all():
+        return received, rowids, rows, at        # already in (receive time, row id) order
     order = np.lexsort((rowids, received))
-    rows = np.frombuffer(blob, dtype=np.uint8).reshape(n, len(at))[order]
-    return received[order], rowids[order], rows, at
+    return received[order], rowids[order], rows[order], at
 
 
 class _Gathered:
