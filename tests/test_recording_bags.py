@@ -293,6 +293,19 @@ def _direct_and_rosbags(monkeypatch, path, chunk, **kw):
     return direct, ref, bool(taken), gathered, fast
 
 
+def _opened_directly(monkeypatch):
+    """Patch bags._ros2_direct to record, call by call, whether it opened the bag (rosbags
+    not opened)."""
+    opened, direct = [], bags._ros2_direct
+
+    def counted(*args):
+        out = direct(*args)
+        opened.append(out is not None)
+        return out
+    monkeypatch.setattr(bags, "_ros2_direct", counted)
+    return opened
+
+
 def _equal_to_rosbags(direct, ref, n):
     """The direct reading bit for bit rosbags' (deserialised one by one); n messages."""
     assert_array_equal(np.concatenate([t for t, _ in direct]), np.concatenate([t for t, _ in ref]))
@@ -326,8 +339,11 @@ def test_ros2_sqlite_rows_read_what_rosbags_reads(tmp_path, monkeypatch, case):
         if case == "db3 file":
             (tmp_path / "imu" / "metadata.yaml").unlink()         # a bare .db3 file
             path = str(tmp_path / "imu" / "imu.db3")
+    opened = _opened_directly(monkeypatch)
     direct, ref, taken, gathered, fast = _direct_and_rosbags(monkeypatch, path, 8, topic="/imu")
     assert taken
+    # one file beside its metadata.yaml opened directly; two files, a bare .db3 by rosbags
+    assert any(opened) == (case in ("interleaved", "zero stamps"))
     assert gathered == [True] * (2 if case == "two files" else 1)
     assert fast == [True] * (10 if case == "two files" else 9)        # 5 + 5 chunks; 9
     t_ref = np.concatenate([t for t, _ in ref])
@@ -369,6 +385,125 @@ def test_ros2_mcap_read_by_rosbags(tmp_path, monkeypatch):
     assert not taken and not gathered
     assert_array_equal(np.concatenate([t for t, _ in direct]), t)
     assert_array_equal(np.concatenate([x for _, x in direct]).view(np.int64), w.view(np.int64))
+
+
+def _edit_bag(path, yaml_edit=None, sql=None):
+    """Edit a ROS 2 bag written here: its metadata.yaml's topic /imu (yaml_edit(topic entry)), its
+    .db3 file (the SQL statement)."""
+    import sqlite3
+    from pathlib import Path
+    from ruamel.yaml import YAML
+    if yaml_edit is not None:
+        yaml = YAML(typ="safe")
+        meta = yaml.load((Path(path) / "metadata.yaml").read_text())
+        for entry in meta["rosbag2_bagfile_information"]["topics_with_message_count"]:
+            if entry["topic_metadata"]["name"] == "/imu":
+                yaml_edit(entry)
+        with open(Path(path) / "metadata.yaml", "w") as f:
+            yaml.dump(meta, f)
+    if sql is not None:
+        (db3,) = Path(path).glob("*.db3")
+        with sqlite3.connect(db3) as con:
+            con.execute(sql)
+        con.close()
+
+
+@pytest.mark.parametrize("frames", ["imu", "mixed"])
+def test_ros2_count_not_metadata_yaml_hands_the_bag_to_rosbags(tmp_path, monkeypatch, frames):
+    # metadata.yaml counts 69 messages of /imu, the .db3 holds 70: the bag opened directly, the
+    # file counted before anything is yielded (by the gathering; frame_ids of two lengths: by a
+    # count of the rows read one by one), the count refused, rosbags reads the bag: the 70
+    # messages, rosbags' values
+    n = 70
+    t, w = _bag_data(n, seed=11)
+    path = _write_bag(tmp_path / "imu", 2, t, w, extra_topic="/other",
+                      frame_ids=["", "imu_lnk"] * 35 if frames == "mixed" else frames,
+                      received=_tied_and_backward(t))
+    _edit_bag(path, yaml_edit=lambda e: e.update(message_count=n - 1))
+    from rosbags.highlevel import AnyReader
+    src, rosbags_opened, really = bag_source(path, None, "/imu", 8), [], AnyReader.open
+    monkeypatch.setattr(AnyReader, "open", lambda self: rosbags_opened.append(1) or really(self))
+    assert sum(len(t) for t, _ in src.factory()) == n and rosbags_opened == [1]
+    monkeypatch.setattr(AnyReader, "open", really)
+    opened = _opened_directly(monkeypatch)
+    direct, ref, taken, gathered, fast = _direct_and_rosbags(monkeypatch, path, 8, topic="/imu")
+    assert opened[0] and taken
+    assert gathered == [False]                         # the count is not metadata.yaml's
+    assert len(fast) == 9                              # 8 + ... + 6: rosbags' messages, once
+    _equal_to_rosbags(direct, ref, n)
+    order = np.argsort(_tied_and_backward(t), kind="stable")
+    assert_array_equal(np.concatenate([x for _, x in ref]).view(np.int64),
+                       w[order].view(np.int64))
+
+
+def test_ros2_miscount_after_messages_read_raises(tmp_path, monkeypatch):
+    # a count found wrong once messages were yielded (no fallback then): ValueError naming the
+    # bag, never the rest read twice
+    t, w = _bag_data(20, seed=12)
+    path = _write_bag(tmp_path / "imu", 2, t, w)
+    rows = bags._sqlite_rows
+
+    def miscounting(*args):
+        yield next(rows(*args))
+        raise bags._Miscounted("metadata.yaml counts 19 messages of the topic, imu.db3 holds 20")
+    monkeypatch.setattr(bags, "_sqlite_rows", miscounting)
+    parts = bag_source(path, None, None, 8).factory()
+    assert len(next(parts)[0]) == 8
+    with pytest.raises(ValueError, match=r"imu: metadata.yaml counts 19 messages of the topic, "
+                                         r"imu.db3 holds 20"):
+        next(parts)
+
+
+def test_ros2_imu_of_another_definition_read_by_rosbags(tmp_path, monkeypatch):
+    # the bag's own sensor_msgs/msg/Imu (header, angular_velocity, a temperature: not Humble's,
+    # its RIHS01 hash another): rosbags opens the bag and reads it by that definition, the
+    # stamps and rates as written
+    from rosbags.rosbag2 import StoragePlugin, Writer
+    from rosbags.typesys import Stores, get_typestore, get_types_from_msg
+    humble = get_typestore(Stores.ROS2_HUMBLE)
+    store = get_typestore(Stores.EMPTY)
+    store.register({k: humble.fielddefs[k] for k in ("std_msgs/msg/Header",
+                    "builtin_interfaces/msg/Time", "geometry_msgs/msg/Vector3")})
+    store.register(get_types_from_msg("std_msgs/Header header\ngeometry_msgs/Vector3 "
+                                      "angular_velocity\nfloat64 temperature",
+                                      "sensor_msgs/msg/Imu"))
+    assert store.hash_rihs01("sensor_msgs/msg/Imu") != humble.hash_rihs01("sensor_msgs/msg/Imu")
+    t, w = _bag_data(20, seed=13)
+    T = store.types
+    with Writer(tmp_path / "imu", version=9, storage_plugin=StoragePlugin.SQLITE3) as writer:
+        conn = writer.add_connection("/imu", "sensor_msgs/msg/Imu", typestore=store)
+        for tk, wk in zip(t.tolist(), w.tolist()):
+            sec, nsec = divmod(tk, 1_000_000_000)
+            msg = T["sensor_msgs/msg/Imu"](
+                header=T["std_msgs/msg/Header"](stamp=T["builtin_interfaces/msg/Time"](
+                    sec=sec, nanosec=nsec), frame_id="imu"),
+                angular_velocity=T["geometry_msgs/msg/Vector3"](x=wk[0], y=wk[1], z=wk[2]),
+                temperature=25.0)
+            writer.write(conn, tk + 5000, store.serialize_cdr(msg, "sensor_msgs/msg/Imu"))
+    opened = _opened_directly(monkeypatch)
+    parts = list(bag_source(str(tmp_path / "imu"), None, None, 8).factory())
+    assert opened == [False]
+    assert_array_equal(np.concatenate([t for t, _ in parts]), t)
+    assert_array_equal(np.concatenate([x for _, x in parts]).view(np.int64), w.view(np.int64))
+
+
+@pytest.mark.parametrize("edit", ["qos", "digest"])
+def test_ros2_topic_row_rosbags_does_not_match_left_to_it(tmp_path, monkeypatch, edit):
+    # the .db3's topic row of /imu with QoS profiles, or a type hash, that metadata.yaml's /imu
+    # does not have: rosbags matches no row to the topic, reads none of its messages and says
+    # so; the direct opening leaves the bag to it (it would read the row's messages)
+    t, w = _bag_data(20, seed=14)
+    path = _write_bag(tmp_path / "imu", 2, t, w)
+    qos = ("- history: 1\n  depth: 5\n  reliability: 1\n  durability: 2\n  deadline: {sec: 0, "
+           "nsec: 0}\n  lifespan: {sec: 0, nsec: 0}\n  liveliness: 1\n  liveliness_lease_duration:"
+           " {sec: 0, nsec: 0}\n  avoid_ros_namespace_conventions: false\n")
+    column, value = {"qos": ("offered_qos_profiles", qos),
+                     "digest": ("type_description_hash", "RIHS01_" + "0" * 64)}[edit]
+    _edit_bag(path, sql=f"UPDATE topics SET {column} = '{value}' WHERE name = '/imu'")
+    opened = _opened_directly(monkeypatch)
+    with pytest.raises(ValueError, match="imu: topic '/imu' holds no message"):
+        bag_source(path, None, None, 8)
+    assert opened == [False]
 
 
 @pytest.mark.parametrize("ros, storage, opened", [(1, None, 0), (2, "SQLITE3", 0),
@@ -545,3 +680,42 @@ def test_ros1_irregular_chunk_leaves_the_rest_to_rosbags(tmp_path, monkeypatch):
     assert [len(x) for _, x in parts] == [4] * 10
     assert_array_equal(np.concatenate([t for t, _ in parts]), t)
     assert_array_equal(np.concatenate([x for _, x in parts]).view(np.int64), w.view(np.int64))
+
+
+@pytest.mark.parametrize("ahead", [0, 1, 3])
+def test_ros1_chunks_decompressed_ahead_bounded_and_in_order(tmp_path, monkeypatch, ahead):
+    # bz2 chunks, the topic's messages out of time order across chunks (chunks reached more than
+    # once): decompressed ahead in threads, read in rosbags' order all the same (its values); at
+    # the k-th chunk reached (k = 1, 2, ...) no more than k + ahead decompressed; ahead < 0 refused
+    import bz2
+    writes, t, w, rx = _ros1_writes(60, seed=15, case="out of order")
+    path = _write_ros1(tmp_path / "imu.bag", writes, "bz2")
+    t_ref, rx_ref, w_ref = _rosbags_topic(path, "/imu")
+    index = rosbag1_direct.read_index(path)
+    plan = rosbag1_direct.message_order(index, [c for c, topic, _ in index["connections"]
+                                                if topic == "/imu"])
+    started, reached, gather, decompress = [], [], rosbag1_direct._messages, bz2.decompress
+
+    def decompressing(data):
+        started.append(True)
+        return decompress(data)
+
+    def gathering(*args):
+        reached.append(len(started))
+        return gather(*args)
+    monkeypatch.setattr(bz2, "decompress", decompressing)
+    monkeypatch.setattr(rosbag1_direct, "_messages", gathering)
+    parts = list(rosbag1_direct.batches(path, index, plan, 7, ahead))
+    ks = plan["chunk"]
+    assert len(reached) == 1 + np.count_nonzero(np.diff(ks)) > len(set(ks.tolist()))  # revisits
+    assert all(s <= k + ahead for k, s in enumerate(reached, 1))
+    assert len(started) == len(reached)
+    assert_array_equal(np.concatenate([r for r, _ in parts]), rx_ref)
+    raws = [raw.tobytes() for _, b in parts for raw in b]
+    from rosbags.typesys import Stores, get_typestore
+    store = get_typestore(Stores.ROS2_HUMBLE)
+    got = np.array([[getattr(store.deserialize_ros1(raw, "sensor_msgs/msg/Imu").angular_velocity,
+                             a) for a in "xyz"] for raw in raws])
+    assert_array_equal(got.view(np.int64), w_ref.view(np.int64))
+    with pytest.raises(ValueError, match="ahead must be 0 or more, got -1"):
+        next(rosbag1_direct.batches(path, index, plan, 7, -1))

@@ -198,7 +198,7 @@ def bag_source(path: str, columns, topic, chunk: int) -> Source:
         done = 0                                 # messages read directly
         if ros1 is not None:                     # ROS 1: the chunks read directly
             try:
-                for received, raws in batches(bag, index, plan, chunk):
+                for received, raws in batches(bag, index, plan, chunk, _AHEAD):
                     t, x = arrays(received, raws, None, types.deserialize_ros1, False)
                     done += len(t)
                     yield t, x
@@ -512,6 +512,11 @@ class _Gathered:
 
     def messages(self) -> list:
         return [self._data(r) for r in self.rowids.tolist()]
+
+
+# compressed chunks of a ROS 1 bag decompressed ahead, in threads (bz2 costs some 9 times the
+# CSV read of the same data; two threads on two cores nearly halve it)
+_AHEAD = 2
 
 
 def _ros1_direct(bag: Path, chosen):

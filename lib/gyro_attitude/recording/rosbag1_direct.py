@@ -23,6 +23,8 @@ batches
 
 from __future__ import annotations
 
+import os
+from contextlib import ExitStack
 from pathlib import Path
 
 import numpy as np
@@ -171,32 +173,88 @@ def _messages(buf, sec, nsec, offset, conn):
     return [bytes(buf[s:s + n]) for s, n in zip(starts.tolist(), lengths.tolist())]
 
 
-def batches(path: Path, index: dict, plan: dict, chunk: int):
-    """Yield (receive times, raw messages) of the topic, ``chunk`` messages at a time in
-    rosbags' order: an (n, length) uint8 array when the messages are of one length, else a
-    list of bytes. Each chunk of the bag decompressed when its messages are reached (the last
-    one kept, as rosbags keeps it)."""
+def batches(path: Path, index: dict, plan: dict, chunk: int, ahead: int = 0):
+    """Yield (receive times, raw messages) of the topic, ``chunk`` messages at a time.
+
+    In rosbags' order (``plan``, from message_order): an (n, length) uint8 array when the
+    messages are of one length, else a list of bytes. Each chunk of the bag is decompressed when
+    its messages are reached (the last one kept, as rosbags keeps it), or ahead of them.
+
+    Parameters
+    ----------
+    path : pathlib.Path
+        The bag.
+    index : dict
+        Its index, as read_index reads it.
+    plan : dict
+        The topic's messages, as message_order orders them.
+    chunk : int
+        Messages per batch yielded.
+    ahead : int, default 0
+        Compressed chunks decompressed ahead of their messages, in a pool of threads (bz2 and
+        lz4 release the GIL): at most ``ahead`` decompressed chunks waiting besides the one
+        read. 0: each chunk decompressed when reached, in this thread.
+
+    Yields
+    ------
+    (numpy.ndarray, numpy.ndarray or list of bytes)
+        int64 receive times (ns) and the raw messages of a batch.
+
+    Raises
+    ------
+    ValueError
+        ``ahead`` negative.
+    Irregular
+        A chunk of a compression not read here, or message records it does not read (rosbags
+        reads the rest).
+    """
     import bz2
     import mmap
+    from collections import deque
+    if ahead < 0:
+        raise ValueError(f"ahead must be 0 or more, got {ahead}")
     decompress = {"none": None, "bz2": bz2.decompress}
     try:
         import lz4.frame
         decompress["lz4"] = lz4.frame.decompress
     except ImportError:                      # lz4 bags then read by rosbags
         pass
-    with open(path, "rb") as f, mmap.mmap(f.fileno(), 0, access=mmap.ACCESS_READ) as buf:
+    ks = plan["chunk"] if len(plan["time"]) else np.zeros(0, np.int64)
+    # the chunks in the order their messages are reached (one visit a run of messages)
+    visits = ks[np.flatnonzero(np.diff(ks, prepend=-1) != 0)].tolist()
+    with open(path, "rb") as f, mmap.mmap(f.fileno(), 0, access=mmap.ACCESS_READ) as buf, \
+            ExitStack() as stack:
+
+        def data_of(k):                      # a chunk's data, decompressed
+            compression, start, length, _ = index["chunks"][k]
+            if compression not in decompress:
+                raise Irregular(f"compression {compression!r}")
+            data = buf[start:start + length]
+            return data if decompress[compression] is None else decompress[compression](data)
+
+        pool = None
+        if ahead and any(index["chunks"][k][0] != "none" for k in set(visits)):
+            from concurrent.futures import ThreadPoolExecutor
+            pool = ThreadPoolExecutor(min(ahead, os.cpu_count() or 1))
+            stack.callback(pool.shutdown, wait=True, cancel_futures=True)
+        waiting, later = deque(), iter(visits)
+
+        def reached(k):                      # chunk k's data, the look-ahead topped up
+            if pool is None:
+                return data_of(k)
+            while len(waiting) <= ahead and (n := next(later, None)) is not None:
+                waiting.append((n, pool.submit(data_of, n)))
+            n, future = waiting.popleft()
+            assert n == k, (n, k)            # the chunks are reached as visits lists them
+            return future.result()
+
         cached = (None, None)
 
         def messages(k, sel):
             nonlocal cached
             if cached[0] != k:
-                compression, start, length, _ = index["chunks"][k]
-                if compression not in decompress:
-                    raise Irregular(f"compression {compression!r}")
-                data = buf[start:start + length]
-                if decompress[compression] is not None:
-                    data = decompress[compression](data)
                 cached = (None, None)
+                data = reached(k)
                 mine = plan["of_chunk"][k]
                 cached = (k, (mine, _messages(data, *(plan[x][mine] for x in
                                                           ("sec", "nsec", "offset", "conn")))))
