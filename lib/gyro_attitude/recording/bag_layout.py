@@ -20,6 +20,8 @@ IMU_MSGTYPE, BAG_AXES
     The message type read, and the columns a bag gives (angular_velocity.x/y/z, rad/s).
 Irregular
     A bag, a chunk or a block the direct readers leave to rosbags' reading.
+Gathered
+    A block of messages of one length of which only the bytes imu_block reads were gathered.
 message_layout
     The byte offsets of a raw message's fixed-size fields, by the serialisation's rules.
 imu_block
@@ -32,8 +34,8 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["IMU_MSGTYPE", "BAG_AXES", "Irregular", "message_layout", "imu_block", "imu_layout",
-           "imu_bytes"]
+__all__ = ["IMU_MSGTYPE", "BAG_AXES", "Irregular", "Gathered", "message_layout", "imu_block",
+           "imu_layout", "imu_bytes"]
 
 IMU_MSGTYPE = "sensor_msgs/msg/Imu"
 BAG_AXES = ("angular_velocity.x", "angular_velocity.y", "angular_velocity.z")
@@ -41,6 +43,32 @@ BAG_AXES = ("angular_velocity.x", "angular_velocity.y", "angular_velocity.z")
 
 class Irregular(Exception):
     """A bag, a chunk of one or a block of messages that the direct readers leave to rosbags."""
+
+
+class Gathered:
+    """A block of raw messages of one length of which only some bytes were gathered.
+
+    Parameters
+    ----------
+    rows : numpy.ndarray of uint8, shape (n, k)
+        The bytes at ``at`` of each message.
+    at : numpy.ndarray of int, shape (k,)
+        Their offsets in a message (ascending).
+    ends : (bytes, bytes)
+        The first and the last message in full (imu_block's layout and check).
+    messages : callable
+        messages() -> list of the n messages in full (read one by one then).
+    """
+
+    def __init__(self, rows: np.ndarray, at: np.ndarray, ends: tuple, messages) -> None:
+        self.rows, self.at, self.ends, self._messages = rows, at, ends, messages
+
+    def __len__(self) -> int:
+        return len(self.rows)
+
+    def messages(self) -> list:
+        """The block's messages in full, as bytes."""
+        return self._messages()
 
 
 # the byte width of each fixed-size base type of a message definition (ROS 1 and ROS 2 names)

@@ -74,7 +74,8 @@ from pathlib import Path
 
 import numpy as np
 
-from .bag_layout import BAG_AXES, IMU_MSGTYPE, Irregular, imu_block, imu_bytes, imu_layout
+from .bag_layout import (BAG_AXES, IMU_MSGTYPE, Gathered, Irregular, imu_block, imu_bytes,
+                         imu_layout)
 from .rosbag1_direct import batches, message_order, read_index
 from .sources import Source
 
@@ -151,7 +152,7 @@ def bag_source(path: str, columns, topic, chunk: int) -> Source:
     ros2 = _ros2_direct(bag, chosen, store) if ros1 is None and bag.is_dir() else None
     if ros1 is not None:                     # ROS 1: read directly, rosbags not opened
         topic, types, index, plan, stamps = ros1
-        files, stamped = None, bool(stamps.any())
+        files, stamped, narrow = None, bool(stamps.any()), _narrowing(types)
     elif ros2 is not None:                   # ROS 2 sqlite: opened directly, rosbags not opened
         topic, files, first = ros2
         types = store
@@ -198,7 +199,7 @@ def bag_source(path: str, columns, topic, chunk: int) -> Source:
         done = 0                                 # messages read directly
         if ros1 is not None:                     # ROS 1: the chunks read directly
             try:
-                for received, raws in batches(bag, index, plan, chunk, _AHEAD):
+                for received, raws in batches(bag, index, plan, chunk, _AHEAD, narrow):
                     t, x = arrays(received, raws, None, types.deserialize_ros1, False)
                     done += len(t)
                     yield t, x
@@ -247,11 +248,11 @@ def _stamped(raws, msgtypes, fielddefs, deserialize, cdr) -> bool:
 
 def _imu_columns(raws, msgtypes, fielddefs, deserialize, cdr) -> tuple:
     """(header stamps in ns, angular velocity) of a chunk of raw messages (msgtypes None: all
-    Imu; raws a _Gathered block of the ROS 2 sqlite reader, too): the fast path, or rosbags'
+    Imu; raws a Gathered block, too): the fast path, or rosbags'
     deserialisation one by one."""
     def imu(raw):
         return deserialize(raw, IMU_MSGTYPE)
-    if isinstance(raws, _Gathered):
+    if isinstance(raws, Gathered):
         block = imu_block(raws.rows, fielddefs, cdr, imu, raws.at, raws.ends)
         raws = raws.messages() if block is None else raws
     else:
@@ -304,7 +305,7 @@ def _sqlite_rows(files, chunk: int, fielddefs: dict):
     file's rows by timestamp, ties in row order (rosbags' ORDER BY timestamp, as the timestamp
     index holds them), the files one after another (as rosbags reads them). Through apsw, the
     sqlite binding rosbags itself reads with (opened as it does: read-only, immutable). A file
-    whose messages _sqlite_gathered takes yields _Gathered blocks; any other its rows, a few
+    whose messages _sqlite_gathered takes yields Gathered blocks; any other its rows, a few
     thousand per fetch (fewer live row tuples for the garbage collector). A file whose count is
     metadata.yaml's (not checked: sqlite's) is counted before its rows are yielded: by the
     gathering, or (read row by row) by a count of its rows; a count not metadata.yaml's raises
@@ -321,7 +322,7 @@ def _sqlite_rows(files, chunk: int, fielddefs: dict):
             if gathered is not None:
                 received, rowids, rows, at = gathered
                 for lo in range(0, len(rowids), chunk):
-                    yield received[lo:lo + chunk], _Gathered(con, rowids[lo:lo + chunk],
+                    yield received[lo:lo + chunk], _gathered(con, rowids[lo:lo + chunk],
                                                              rows[lo:lo + chunk], at)
                 continue
             held = (count if checked else
@@ -497,21 +498,31 @@ def _sqlite_gathered(con, mine: str, ids, count: int, fielddefs: dict):
     return received[order], rowids[order], rows[order], at
 
 
-class _Gathered:
+def _gathered(con, rowids, rows, at) -> Gathered:
     """A block of a .db3 file's messages as _sqlite_gathered gathers them: ``rows`` (n, k) uint8,
-    the bytes at ``at`` of each; ``ends`` the first and the last message in full (by row id);
-    messages() all of them, for the reading one by one."""
+    the bytes at ``at`` of each; its first and last message fetched in full (by row id), all of
+    them when read one by one."""
+    def data(rowid) -> bytes:
+        return con.execute("SELECT data FROM messages WHERE id = ?", (int(rowid),)).fetchone()[0]
+    return Gathered(rows, at, (data(rowids[0]), data(rowids[-1])),
+                    lambda: [data(r) for r in rowids.tolist()])
 
-    def __init__(self, con, rowids, rows, at):
-        self.con, self.rowids, self.rows, self.at = con, rowids, rows, at
-        self.ends = (self._data(rowids[0]), self._data(rowids[-1]))
 
-    def _data(self, rowid) -> bytes:
-        return self.con.execute("SELECT data FROM messages WHERE id = ?",
-                                (int(rowid),)).fetchone()[0]
+def _narrowing(types):
+    """narrow(raw) -> the offsets of the bytes imu_block reads of a ROS 1 message of raw's layout
+    (by ``types``' field definitions), or None: what batches gathers of a chunk's messages."""
+    last = [None, None]                      # (length, its string lengths' bytes), offsets
 
-    def messages(self) -> list:
-        return [self._data(r) for r in self.rowids.tolist()]
+    def narrow(raw):
+        if last[0] is not None and last[0][0] == len(raw) and all(
+                raw[o:o + 4] == v for o, v in last[0][1]):
+            return last[1]                   # the same string lengths: the same layout
+        layout = imu_layout(raw, types.fielddefs, False)
+        if layout is None:
+            return None
+        last[:] = (len(raw), [(o, raw[o:o + 4]) for o, _ in layout[1]]), imu_bytes(layout)
+        return last[1]
+    return narrow
 
 
 # compressed chunks of a ROS 1 bag decompressed ahead, in threads (bz2 costs some 9 times the
@@ -546,7 +557,7 @@ def _ros1_direct(bag: Path, chosen):
         if types.generate_msgdef(IMU_MSGTYPE)[1] != md5:
             return None
         plan = message_order(index, [c for c, *_ in mine])
-        head = next(batches(bag, index, plan, 1000), (None, None))[1]
+        head = next(batches(bag, index, plan, 1000, 0, _narrowing(types)), (None, None))[1]
         stamps = (None if head is None else
                   _imu_columns(head, None, types.fielddefs, types.deserialize_ros1, False)[0])
     except Exception:                        # Irregular, a definition rosbags refuses

@@ -29,7 +29,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .bag_layout import Irregular
+from .bag_layout import Gathered, Irregular
 
 __all__ = ["read_index", "message_order", "batches"]
 
@@ -142,11 +142,13 @@ def message_order(index: dict, conn_ids: list) -> dict:
             "of_chunk": [by_chunk[a:b] for a, b in zip(bounds[:-1], bounds[1:])]}
 
 
-def _messages(buf, sec, nsec, offset, conn):
-    """The message data at ``offset`` in one decompressed chunk, gathered with numpy: an
-    (n, length) uint8 array when the messages are of one length, else a list of bytes. Every
-    record header must be the first's, byte for byte, but for its conn and time (which must
-    be the index's); else Irregular (rosbags reads the rest)."""
+def _messages(buf, sec, nsec, offset, conn, narrow=None):
+    """The message data at ``offset`` in one decompressed chunk, gathered with numpy: when the
+    messages are of one length, an (n, length) uint8 array, or (narrow(first message) giving the
+    offsets ``at``) the tuple (rows: (n, len(at)) uint8 of the bytes at ``at``, at, the
+    messages' starts in buf, length); else a list of bytes. Every record header must be the
+    first's, byte for byte, but for its conn and time (which must be the index's); else
+    Irregular (rosbags reads the rest)."""
     first = int(offset[0])
     head = _u32(buf, first)
     fields = _header_fields(buf, first + 4, first + 4 + head)
@@ -169,16 +171,23 @@ def _messages(buf, sec, nsec, offset, conn):
     if (starts + lengths > len(buf)).any():
         raise Irregular("a message runs past its chunk")
     if (lengths == lengths[0]).all():
-        return np.lib.stride_tricks.sliding_window_view(arr, int(lengths[0]))[starts]
+        length = int(lengths[0])
+        rows = np.lib.stride_tricks.sliding_window_view(arr, length)[starts]
+        at = None if narrow is None else narrow(rows[0].tobytes())
+        if at is not None and len(at) and at[0] >= 0 and at[-1] < length:
+            runs = np.split(at, np.flatnonzero(np.diff(at) != 1) + 1)     # contiguous ranges
+            return np.hstack([rows[:, r[0]:r[-1] + 1] for r in runs]), at, starts, length
+        return rows
     return [bytes(buf[s:s + n]) for s, n in zip(starts.tolist(), lengths.tolist())]
 
 
-def batches(path: Path, index: dict, plan: dict, chunk: int, ahead: int = 0):
+def batches(path: Path, index: dict, plan: dict, chunk: int, ahead: int = 0, narrow=None):
     """Yield (receive times, raw messages) of the topic, ``chunk`` messages at a time.
 
-    In rosbags' order (``plan``, from message_order): an (n, length) uint8 array when the
-    messages are of one length, else a list of bytes. Each chunk of the bag is decompressed when
-    its messages are reached (the last one kept, as rosbags keeps it), or ahead of them.
+    In rosbags' order (``plan``, from message_order): when the messages are of one length, an
+    (n, length) uint8 array, or (with ``narrow``) a bag_layout.Gathered of only the bytes it
+    names; else a list of bytes. Each chunk of the bag is decompressed when its messages are
+    reached (the last one kept, as rosbags keeps it), or ahead of them.
 
     Parameters
     ----------
@@ -194,11 +203,16 @@ def batches(path: Path, index: dict, plan: dict, chunk: int, ahead: int = 0):
         Compressed chunks decompressed ahead of their messages, in a pool of threads (bz2 and
         lz4 release the GIL): at most ``ahead`` decompressed chunks waiting besides the one
         read. 0: each chunk decompressed when reached, in this thread.
+    narrow : callable, optional
+        narrow(message) -> the offsets (ascending) of the bytes to gather of every message of a
+        chunk's block of one length (the first message given in full), or None: the messages
+        gathered in full.
 
     Yields
     ------
-    (numpy.ndarray, numpy.ndarray or list of bytes)
-        int64 receive times (ns) and the raw messages of a batch.
+    (numpy.ndarray, numpy.ndarray or bag_layout.Gathered or list of bytes)
+        int64 receive times (ns) and the raw messages of a batch: a Gathered when every chunk
+        of the batch gave the same offsets and length.
 
     Raises
     ------
@@ -256,11 +270,13 @@ def batches(path: Path, index: dict, plan: dict, chunk: int, ahead: int = 0):
                 cached = (None, None)
                 data = reached(k)
                 mine = plan["of_chunk"][k]
-                cached = (k, (mine, _messages(data, *(plan[x][mine] for x in
-                                                          ("sec", "nsec", "offset", "conn")))))
-            mine, rows = cached[1]
-            at = np.searchsorted(mine, sel)
-            return rows[at] if isinstance(rows, np.ndarray) else [rows[i] for i in at.tolist()]
+                cached = (k, (mine, data, _messages(data, *(plan[x][mine] for x in (
+                    "sec", "nsec", "offset", "conn")), narrow)))
+            mine, data, rows = cached[1]
+            ix = np.searchsorted(mine, sel)
+            if isinstance(rows, tuple):          # gathered at offsets: (rows, at, starts, length)
+                return rows[0][ix], rows[1], data, rows[2][ix], rows[3]
+            return rows[ix] if isinstance(rows, np.ndarray) else [rows[i] for i in ix.tolist()]
 
         n = len(plan["time"])
         for lo in range(0, n, chunk):
@@ -268,10 +284,27 @@ def batches(path: Path, index: dict, plan: dict, chunk: int, ahead: int = 0):
             cuts = np.flatnonzero(np.diff(ks)) + 1
             parts = [messages(int(ks[a]), np.arange(lo + a, lo + b)) for a, b in
                      zip([0, *cuts.tolist()], [*cuts.tolist(), len(ks)])]
-            if all(isinstance(p, np.ndarray) for p in parts) and len({p.shape[1] for p in
-                                                                      parts}) == 1:
-                raws = parts[0] if len(parts) == 1 else np.concatenate(parts)
-            else:
-                raws = [r.tobytes() if isinstance(r, np.ndarray) else r
-                        for p in parts for r in p]
-            yield plan["time"][lo:lo + chunk], raws
+            yield plan["time"][lo:lo + chunk], _joined(parts)
+
+
+def _full(part) -> list:
+    """The messages of a part of a batch, in full, as bytes."""
+    if isinstance(part, tuple):              # (rows, at, chunk data, starts, length)
+        _, _, data, starts, length = part
+        return [bytes(data[s:s + length]) for s in starts.tolist()]
+    return [r.tobytes() if isinstance(r, np.ndarray) else r for r in part]
+
+
+def _joined(parts: list):
+    """The parts of a batch (one a chunk) as one: an (n, length) array when all are, a Gathered
+    when all are gathered at the same offsets of messages of the same length, else bytes."""
+    if all(isinstance(p, np.ndarray) for p in parts) and len({p.shape[1] for p in parts}) == 1:
+        return parts[0] if len(parts) == 1 else np.concatenate(parts)
+    if all(isinstance(p, tuple) for p in parts) and len({(p[4], p[1].tobytes())
+                                                         for p in parts}) == 1:
+        first, last = parts[0], parts[-1]
+        ends = tuple(bytes(p[2][s:s + p[4]]) for p, s in ((first, int(first[3][0])),
+                                                          (last, int(last[3][-1]))))
+        rows = parts[0][0] if len(parts) == 1 else np.concatenate([p[0] for p in parts])
+        return Gathered(rows, first[1], ends, lambda: [m for p in parts for m in _full(p)])
+    return [m for p in parts for m in _full(p)]
