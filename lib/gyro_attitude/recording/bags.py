@@ -13,47 +13,74 @@ at index_pos, each chunk's index data records) is parsed by recording.rosbag1_di
 entries of the topic's connections put in rosbags' order with numpy (by receive time; ties by
 the connection's place in the index section, as rosbags' heapq.merge of the connections'
 indexes; then in index order, as its stable sort of each connection's index), each chunk
-decompressed once when its messages are reached (none, bz2, lz4) and its message data records
+decompressed once when its messages are reached (none, bz2, lz4; compressed chunks _AHEAD = 2
+ahead of them in a pool of threads, at most that many waiting) and its message data records
 gathered at the index offsets: every record header checked to be the first's, byte for byte, but
 for its conn and time (which must be the index entry's), then the messages, when of one length,
-taken as one (n, length) byte array. The type definitions come from the topic's connection
-record (rosbags parses the message definition, its MD5 sum checked), the stamps-all-zero
-question from the first 1000 messages read so. rosbags' reader reads the bag instead when its
-index is not one this reader knows (not v2.0, encrypted, unindexed, no chunk), when the topic's
-connections differ in type or definition, or when the definition's MD5 sum differs; and reads
-the rest of it, from the message reached, when a chunk's record headers are irregular or its
-compression is another. What remains of the ROS 1 container's cost is the decompression (bz2
-costs more than the reading; lz4 little) and one gather of each chunk's message bytes.
+taken as one (n, length) byte array of which only the bytes imu_block reads are kept (a
+bag_layout.Gathered: the batch's first and last message kept in full for imu_block's check).
+The type definitions come from the topic's connection record (rosbags parses the message
+definition, its MD5 sum checked), the stamps-all-zero question from the first 1000 messages
+read so. rosbags' reader reads the bag instead when its index is not one this reader knows (not
+v2.0, encrypted, unindexed, no chunk), when the topic's connections differ in type or
+definition, or when the definition's MD5 sum differs; and reads the rest of it, from the message
+reached, when a chunk's record headers are irregular or its compression is another. What
+remains of the ROS 1 container's cost is the decompression (bz2 costs more than the reading;
+lz4 little) and the gathering of each chunk's records.
 
-A ROS 2 bag is opened by rosbags once in bag_source: the topics, the bag's type definitions
-(kept for the reading) and the first 1000 messages (are the stamps all zero? read by the fast
-path; by rosbags' deserialisation when they are all zero in ns). The raw messages then come
-from rosbags' reader (MCAP, compressed ROS 2 bags; the first factory call takes over
-bag_source's open reader, later calls open their own), except for an uncompressed sqlite bag:
-its .db3 files (in the order rosbags reads them, found through rosbags' storage objects) are
-read directly through apsw, rosbags not opened again, each file's messages of the topic in
-rosbags' order (by timestamp, ties in row order). A file's messages of one length are gathered
-by one query, one scan of the table in its own order: the count, the shortest and the longest
-message, the receive times and the row ids as decimal text, and in one value the bytes
-imu_block reads of every message (the CDR header, the stamp, the frame_id length and
-angular_velocity: 40 bytes of a 316-byte message, substr ranges that group_concat concatenates
-in C); numpy parses them and orders them by (receive time, row id), and each block's first and
-last message are fetched in full by row id for imu_block's check. A file is read row by row
-instead (one Python row a message) when its messages differ in length, its first message has no
-Imu layout (big-endian CDR), the database is not UTF-8 (a blob's bytes are kept as text's only
-then), its count is not rosbags', or what it gathers would pass 256 MiB (the bytes and 48 a
-message for its receive time and row id); a block of one length whose frame_id lengths or CDR
-headers differ is read one by one from its messages fetched in full.
+A ROS 2 bag of one uncompressed sqlite3 .db3 file beside its metadata.yaml is opened without
+rosbags (_ros2_direct), no scan of its messages: the topics, their types and message counts
+from metadata.yaml (rosbags' own connections of such a bag), the topic's ids from the .db3's
+topics table (matched to metadata.yaml's topic as rosbags matches them: name, type,
+serialization format, QoS profiles, type hash), the types rosbags' ROS 2 Humble typestore's
+(rosbags' default; when the bag carries its own definitions, which rosbags would read instead,
+the bag's sensor_msgs/msg/Imu must have that store's RIHS01 hash), the first 1000 messages (are
+the stamps all zero? read by the fast path; by rosbags' deserialisation when they are all zero
+in ns) through the timestamp index. metadata.yaml's count is checked against the file's before
+any message is yielded (the gathering counts them; a file read row by row is counted first): a
+count not metadata.yaml's hands the bag to rosbags' reading (a miscount found later raises
+ValueError). Any other ROS 2 bag (several .db3 files, a bare .db3 file, MCAP, compressed, a
+schema older than 4, an Imu definition of another hash, a topic row rosbags would not match) is
+opened by rosbags once in bag_source: the topics, the bag's type definitions (kept for the
+reading), the first 1000 messages; the raw messages then come from rosbags' reader (MCAP,
+compressed ROS 2 bags; the first factory call takes over bag_source's open reader, later calls
+open their own), except for an uncompressed sqlite bag: its .db3 files (in the order rosbags
+reads them, found through rosbags' storage objects) are read directly through apsw.
 
-Measured on 3e5 messages (best of 3, in one process, the 2 cores shared with other work): the
-factory's read 0.50 s row by row, 0.20 s gathered; with bag_source, 0.68-0.75 s row by row,
-0.36 s gathered, 8.5-8.8 and 4.2-4.5 times the same data read as CSV (0.08 s). Not faster, so
-not used: an ORDER BY in sqlite (group_concat(... ORDER BY timestamp, id), SQLite >= 3.44, or a
-subquery's) sorts the rows there, measured no faster than the rows fetched one by one; hex() of
-the ranges, decoded by bytes.fromhex, 0.17 s slower than their bytes. What remains of the cost
-is sqlite's scans of the whole table: rosbags' opening (most of bag_source's 0.16 s: its count
-of each topic's messages, its first and last timestamp) and the gathering query (about 0.15 s;
-a bare count(*) scan takes 0.05 s).
+Either way each .db3 file's messages of the topic come in rosbags' order (by timestamp, ties in
+row order). A file's messages of one length are gathered by one query, one scan of the table in
+its own order: the count, the shortest and the longest message, the receive times and the row
+ids as decimal text, and in one value the bytes imu_block reads of every message (the CDR
+header, the stamp, the frame_id length and angular_velocity: 40 bytes of a 316-byte message,
+substr ranges that group_concat concatenates in C); numpy parses them and orders them by
+(receive time, row id) (not sorted again when already so), and each block's first and last
+message are fetched in full by row id for imu_block's check. A file is read row by row instead
+(one Python row a message) when its messages differ in length, its first message has no Imu
+layout (big-endian CDR), the database is not UTF-8 (a blob's bytes are kept as text's only
+then), its count is not the expected one, or what it gathers would pass 256 MiB (the bytes and
+48 a message for its receive time and row id); a block of one length whose frame_id lengths or
+CDR headers differ is read one by one from its messages fetched in full.
+
+Measured on 3e5 sensor_msgs/Imu messages written by rosbags' writers (frame_id "imu"; ROS 1
+chunks of rosbags' default 1 MiB), bag_source and its factory's whole read (chunks of 2**16),
+best of 3, each beside the CSV reader's read of the same data (csv_source: header stamp and
+three rates, 0.06-0.085 s) in the same process, the 2 cores shared with other work, before
+(main) and after (this design), run twice: ROS 2 sqlite 0.37-0.38 s -> 0.19-0.20 s (5.1-5.25 ->
+2.6-2.7 times the CSV read); ROS 1 uncompressed 0.175-0.184 s -> 0.148-0.164 s (2.2 -> 2.3-2.6,
+its CSV read faster in the second run); lz4 0.174-0.177 s -> 0.146-0.149 s (2.7-2.8 -> 2.3-2.35);
+bz2 1.12 s -> 0.63 s (13.7-15 -> 9.2-9.4; with the other core busy the look-ahead gains nothing:
+1.05-1.07 s). 2 times the CSV read is not reached for bz2: decompressing its 103 chunks alone
+takes 0.88-0.90 s in one thread (9.5-14.7 times the CSV read) and 0.50 s in two (5.2 times);
+nor, here, for the others. What remains of the ROS 2 cost is the gathering query (0.13 s of
+its 0.19 s: a bare scan of the table counting the topic's rows takes 0.045 s; its receive times
+as text 0.017 s, its row ids 0.01 s, the lengths' min and max 0.02 s, the substr bytes 0.035 s;
+folding the lengths into the row ids or the receive times into one text measured within the
+noise), numpy's parse of the text (0.014 s) and imu_block (0.02 s). Not faster, so not used: an
+ORDER BY in sqlite (group_concat(... ORDER BY timestamp, id), SQLite >= 3.44, or a subquery's)
+sorts the rows there, measured no faster than the rows fetched one by one; hex() of the ranges,
+decoded by bytes.fromhex, 0.17 s slower than their bytes; gathering a ROS 1 chunk's bytes
+at the offsets imu_block reads directly (one fancy index a contiguous range) instead of its
+whole messages, 0.03 s slower for 3e5.
 
 The messages' bytes are read by recording.bag_layout (imu_block: a block of one layout as one
 array), a ROS 1 bag's index and chunks by recording.rosbag1_direct.
@@ -196,7 +223,6 @@ def bag_source(path: str, columns, topic, chunk: int) -> Source:
             except _Miscounted as e:             # metadata.yaml's count not the file's
                 if done:
                     raise ValueError(f"{path}: {e}") from None
-        done = 0                                 # messages read directly
         if ros1 is not None:                     # ROS 1: the chunks read directly
             try:
                 for received, raws in batches(bag, index, plan, chunk, _AHEAD, narrow):
@@ -366,10 +392,11 @@ def _ros2_direct(bag: Path, chosen, store):
     that is not read, a database schema or a topic row not as above, a definition of the Imu
     type of another hash or of no known encoding, a topic of another type too."""
     import apsw
+    from pathlib import PurePath
+
     from rosbags.rosbag2 import ReaderError
     from rosbags.rosbag2.metadata import parse_qos
-    from ruamel.yaml import YAML
-    from pathlib import PurePath
+    from rosbags.rosbag2.reader import YAML     # the loader rosbags reads metadata.yaml with
     try:
         info = YAML(typ="safe").load((bag / "metadata.yaml").read_text())[
             "rosbag2_bagfile_information"]

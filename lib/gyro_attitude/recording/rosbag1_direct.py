@@ -6,9 +6,11 @@ chunk info records at the bag header's index_pos, and after each chunk its index
 records: per connection (sec u32, nsec u32, offset u32) of every message in the uncompressed
 chunk) is parsed with numpy from a memory map; the messages are ordered as rosbags 0.11
 orders them (receive time, ties by the connection's place in the index section, then index
-order); each chunk (none, bz2 or lz4) is decompressed once when its messages are reached, and
-its message data records gathered at the index offsets as one (n, length) byte array, every
-record header checked against the first. What this module cannot read raises
+order); each chunk (none, bz2 or lz4) is decompressed once when its messages are reached (or,
+compressed, a bounded number of chunks ahead in a pool of threads: bz2 and lz4 release the
+GIL), and its message data records gathered at the index offsets as one (n, length) byte array
+(or only the bytes the caller names of each, as a bag_layout.Gathered), every record header
+checked against the first. What this module cannot read raises
 bag_layout.Irregular, and recording.bags leaves the bag, or the rest of it, to rosbags.
 
 API
