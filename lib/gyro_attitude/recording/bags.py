@@ -13,47 +13,74 @@ at index_pos, each chunk's index data records) is parsed by recording.rosbag1_di
 entries of the topic's connections put in rosbags' order with numpy (by receive time; ties by
 the connection's place in the index section, as rosbags' heapq.merge of the connections'
 indexes; then in index order, as its stable sort of each connection's index), each chunk
-decompressed once when its messages are reached (none, bz2, lz4) and its message data records
+decompressed once when its messages are reached (none, bz2, lz4; compressed chunks _AHEAD = 2
+ahead of them in a pool of threads, at most that many waiting) and its message data records
 gathered at the index offsets: every record header checked to be the first's, byte for byte, but
 for its conn and time (which must be the index entry's), then the messages, when of one length,
-taken as one (n, length) byte array. The type definitions come from the topic's connection
-record (rosbags parses the message definition, its MD5 sum checked), the stamps-all-zero
-question from the first 1000 messages read so. rosbags' reader reads the bag instead when its
-index is not one this reader knows (not v2.0, encrypted, unindexed, no chunk), when the topic's
-connections differ in type or definition, or when the definition's MD5 sum differs; and reads
-the rest of it, from the message reached, when a chunk's record headers are irregular or its
-compression is another. What remains of the ROS 1 container's cost is the decompression (bz2
-costs more than the reading; lz4 little) and one gather of each chunk's message bytes.
+taken as one (n, length) byte array of which only the bytes imu_block reads are kept (a
+bag_layout.Gathered: the batch's first and last message kept in full for imu_block's check).
+The type definitions come from the topic's connection record (rosbags parses the message
+definition, its MD5 sum checked), the stamps-all-zero question from the first 1000 messages
+read so. rosbags' reader reads the bag instead when its index is not one this reader knows (not
+v2.0, encrypted, unindexed, no chunk), when the topic's connections differ in type or
+definition, or when the definition's MD5 sum differs; and reads the rest of it, from the message
+reached, when a chunk's record headers are irregular or its compression is another. What
+remains of the ROS 1 container's cost is the decompression (bz2 costs more than the reading;
+lz4 little) and the gathering of each chunk's records.
 
-A ROS 2 bag is opened by rosbags once in bag_source: the topics, the bag's type definitions
-(kept for the reading) and the first 1000 messages (are the stamps all zero? read by the fast
-path; by rosbags' deserialisation when they are all zero in ns). The raw messages then come
-from rosbags' reader (MCAP, compressed ROS 2 bags; the first factory call takes over
-bag_source's open reader, later calls open their own), except for an uncompressed sqlite bag:
-its .db3 files (in the order rosbags reads them, found through rosbags' storage objects) are
-read directly through apsw, rosbags not opened again, each file's messages of the topic in
-rosbags' order (by timestamp, ties in row order). A file's messages of one length are gathered
-by one query, one scan of the table in its own order: the count, the shortest and the longest
-message, the receive times and the row ids as decimal text, and in one value the bytes
-imu_block reads of every message (the CDR header, the stamp, the frame_id length and
-angular_velocity: 40 bytes of a 316-byte message, substr ranges that group_concat concatenates
-in C); numpy parses them and orders them by (receive time, row id), and each block's first and
-last message are fetched in full by row id for imu_block's check. A file is read row by row
-instead (one Python row a message) when its messages differ in length, its first message has no
-Imu layout (big-endian CDR), the database is not UTF-8 (a blob's bytes are kept as text's only
-then), its count is not rosbags', or what it gathers would pass 256 MiB (the bytes and 48 a
-message for its receive time and row id); a block of one length whose frame_id lengths or CDR
-headers differ is read one by one from its messages fetched in full.
+A ROS 2 bag of one uncompressed sqlite3 .db3 file beside its metadata.yaml is opened without
+rosbags (_ros2_direct), no scan of its messages: the topics, their types and message counts
+from metadata.yaml (rosbags' own connections of such a bag), the topic's ids from the .db3's
+topics table (matched to metadata.yaml's topic as rosbags matches them: name, type,
+serialization format, QoS profiles, type hash), the types rosbags' ROS 2 Humble typestore's
+(rosbags' default; when the bag carries its own definitions, which rosbags would read instead,
+the bag's sensor_msgs/msg/Imu must have that store's RIHS01 hash), the first 1000 messages (are
+the stamps all zero? read by the fast path; by rosbags' deserialisation when they are all zero
+in ns) through the timestamp index. metadata.yaml's count is checked against the file's before
+any message is yielded (the gathering counts them; a file read row by row is counted first): a
+count not metadata.yaml's hands the bag to rosbags' reading (a miscount found later raises
+ValueError). Any other ROS 2 bag (several .db3 files, a bare .db3 file, MCAP, compressed, a
+schema older than 4, an Imu definition of another hash, a topic row rosbags would not match) is
+opened by rosbags once in bag_source: the topics, the bag's type definitions (kept for the
+reading), the first 1000 messages; the raw messages then come from rosbags' reader (MCAP,
+compressed ROS 2 bags; the first factory call takes over bag_source's open reader, later calls
+open their own), except for an uncompressed sqlite bag: its .db3 files (in the order rosbags
+reads them, found through rosbags' storage objects) are read directly through apsw.
 
-Measured on 3e5 messages (best of 3, in one process, the 2 cores shared with other work): the
-factory's read 0.50 s row by row, 0.20 s gathered; with bag_source, 0.68-0.75 s row by row,
-0.36 s gathered, 8.5-8.8 and 4.2-4.5 times the same data read as CSV (0.08 s). Not faster, so
-not used: an ORDER BY in sqlite (group_concat(... ORDER BY timestamp, id), SQLite >= 3.44, or a
-subquery's) sorts the rows there, measured no faster than the rows fetched one by one; hex() of
-the ranges, decoded by bytes.fromhex, 0.17 s slower than their bytes. What remains of the cost
-is sqlite's scans of the whole table: rosbags' opening (most of bag_source's 0.16 s: its count
-of each topic's messages, its first and last timestamp) and the gathering query (about 0.15 s;
-a bare count(*) scan takes 0.05 s).
+Either way each .db3 file's messages of the topic come in rosbags' order (by timestamp, ties in
+row order). A file's messages of one length are gathered by one query, one scan of the table in
+its own order: the count, the shortest and the longest message, the receive times and the row
+ids as decimal text, and in one value the bytes imu_block reads of every message (the CDR
+header, the stamp, the frame_id length and angular_velocity: 40 bytes of a 316-byte message,
+substr ranges that group_concat concatenates in C); numpy parses them and orders them by
+(receive time, row id) (not sorted again when already so), and each block's first and last
+message are fetched in full by row id for imu_block's check. A file is read row by row instead
+(one Python row a message) when its messages differ in length, its first message has no Imu
+layout (big-endian CDR), the database is not UTF-8 (a blob's bytes are kept as text's only
+then), its count is not the expected one, or what it gathers would pass 256 MiB (the bytes and
+48 a message for its receive time and row id); a block of one length whose frame_id lengths or
+CDR headers differ is read one by one from its messages fetched in full.
+
+Measured on 3e5 sensor_msgs/Imu messages written by rosbags' writers (frame_id "imu"; ROS 1
+chunks of rosbags' default 1 MiB), bag_source and its factory's whole read (chunks of 2**16),
+best of 3, each beside the CSV reader's read of the same data (csv_source: header stamp and
+three rates, 0.06-0.085 s) in the same process, the 2 cores shared with other work, before
+(main) and after (this design), run twice: ROS 2 sqlite 0.37-0.38 s -> 0.19-0.20 s (5.1-5.25 ->
+2.6-2.7 times the CSV read); ROS 1 uncompressed 0.175-0.184 s -> 0.148-0.164 s (2.2 -> 2.3-2.6,
+its CSV read faster in the second run); lz4 0.174-0.177 s -> 0.146-0.149 s (2.7-2.8 -> 2.3-2.35);
+bz2 1.12 s -> 0.63 s (13.7-15 -> 9.2-9.4; with the other core busy the look-ahead gains nothing:
+1.05-1.07 s). 2 times the CSV read is not reached for bz2: decompressing its 103 chunks alone
+takes 0.88-0.90 s in one thread (9.5-14.7 times the CSV read) and 0.50 s in two (5.2 times);
+nor, here, for the others. What remains of the ROS 2 cost is the gathering query (0.13 s of
+its 0.19 s: a bare scan of the table counting the topic's rows takes 0.045 s; its receive times
+as text 0.017 s, its row ids 0.01 s, the lengths' min and max 0.02 s, the substr bytes 0.035 s;
+folding the lengths into the row ids or the receive times into one text measured within the
+noise), numpy's parse of the text (0.014 s) and imu_block (0.02 s). Not faster, so not used: an
+ORDER BY in sqlite (group_concat(... ORDER BY timestamp, id), SQLite >= 3.44, or a subquery's)
+sorts the rows there, measured no faster than the rows fetched one by one; hex() of the ranges,
+decoded by bytes.fromhex, 0.17 s slower than their bytes; gathering a ROS 1 chunk's bytes
+at the offsets imu_block reads directly (one fancy index a contiguous range) instead of its
+whole messages, 0.03 s slower for 3e5.
 
 The messages' bytes are read by recording.bag_layout (imu_block: a block of one layout as one
 array), a ROS 1 bag's index and chunks by recording.rosbag1_direct.
@@ -66,6 +93,7 @@ bag_source
 
 from __future__ import annotations
 
+import functools
 import weakref
 from contextlib import ExitStack
 from itertools import islice
@@ -73,7 +101,8 @@ from pathlib import Path
 
 import numpy as np
 
-from .bag_layout import BAG_AXES, IMU_MSGTYPE, Irregular, imu_block, imu_bytes, imu_layout
+from .bag_layout import (BAG_AXES, IMU_MSGTYPE, Gathered, Irregular, imu_block, imu_bytes,
+                         imu_layout)
 from .rosbag1_direct import batches, message_order, read_index
 from .sources import Source
 
@@ -118,12 +147,10 @@ def bag_source(path: str, columns, topic, chunk: int) -> Source:
     cannot be read as a ROS bag (Unrecognized storage format '.csv')
     """
     from rosbags.highlevel import AnyReader, AnyReaderError
-    from rosbags.typesys import Stores, get_typestore
-
     bag = Path(path)
     if bag.suffix in (".db3", ".mcap") and (bag.parent / "metadata.yaml").exists():
         bag = bag.parent                     # a ROS 2 bag is its directory
-    store = get_typestore(Stores.ROS2_HUMBLE)
+    store = _humble()
 
     def reader():
         return AnyReader([bag], default_typestore=store)
@@ -149,9 +176,14 @@ def bag_source(path: str, columns, topic, chunk: int) -> Source:
 
     handed = []                              # the reader opened here, for the first factory call
     ros1 = _ros1_direct(bag, chosen) if bag.suffix == ".bag" else None
+    ros2 = _ros2_direct(bag, chosen, store) if ros1 is None and bag.is_dir() else None
     if ros1 is not None:                     # ROS 1: read directly, rosbags not opened
         topic, types, index, plan, stamps = ros1
-        files, stamped = None, bool(stamps.any())
+        files, stamped, narrow = None, bool(stamps.any()), _narrowing(types)
+    elif ros2 is not None:                   # ROS 2 sqlite: opened directly, rosbags not opened
+        topic, files, first = ros2
+        types = store
+        stamped = _stamped(first, None, store.fielddefs, store.deserialize_cdr, True)
     else:
         try:
             with ExitStack() as stack:
@@ -160,7 +192,9 @@ def bag_source(path: str, columns, topic, chunk: int) -> Source:
                                        if c.msgtype == IMU_MSGTYPE}))
                 conns = [c for c in r.connections if c.topic == topic]
                 first = list(islice(r.messages(connections=conns), 1000))
-                stamped = _stamped(first, r) if first else None
+                stamped = (_stamped([raw for _, _, raw in first], [c.msgtype for c, _, _ in first],
+                                    r.typestore.fielddefs, r.deserialize, r.is2)
+                           if first else None)
                 files = _sqlite_files(r, conns, topic)
                 types = r.typestore              # the bag's types, kept past the closing
                 if files is None and first:      # left open for the first factory call
@@ -178,14 +212,20 @@ def bag_source(path: str, columns, topic, chunk: int) -> Source:
         return t, block[1][:, idx]
 
     def factory():
-        if files is not None:                    # ROS 2 sqlite: the rows read directly
-            for received, raws in _sqlite_rows(files, chunk, types.fielddefs):
-                yield arrays(received, raws, None, types.deserialize_cdr, True)
-            return
         done = 0                                 # messages read directly
+        if files is not None:                    # ROS 2 sqlite: the rows read directly
+            try:
+                for received, raws in _sqlite_rows(files, chunk, types.fielddefs):
+                    t, x = arrays(received, raws, None, types.deserialize_cdr, True)
+                    done += len(t)
+                    yield t, x
+                return
+            except _Miscounted as e:             # metadata.yaml's count not the file's
+                if done:
+                    raise ValueError(f"{path}: {e}") from None
         if ros1 is not None:                     # ROS 1: the chunks read directly
             try:
-                for received, raws in batches(bag, index, plan, chunk):
+                for received, raws in batches(bag, index, plan, chunk, _AHEAD, narrow):
                     t, x = arrays(received, raws, None, types.deserialize_ros1, False)
                     done += len(t)
                     yield t, x
@@ -213,24 +253,32 @@ def bag_source(path: str, columns, topic, chunk: int) -> Source:
                    f"{when} of topic {topic!r}")
 
 
-def _stamped(first, r) -> bool:
-    """Whether any of ``first`` (an open AnyReader ``r``'s (connection, time, raw) messages) has a
+@functools.cache
+def _humble():
+    """rosbags' ROS 2 Humble typestore, one for the process: its compiled deserialisers kept
+    (a new one compiles sensor_msgs/Imu's again, some 15 ms); never registered into here."""
+    from rosbags.typesys import Stores, get_typestore
+    return get_typestore(Stores.ROS2_HUMBLE)
+
+
+def _stamped(raws, msgtypes, fielddefs, deserialize, cdr) -> bool:
+    """Whether any of the raw messages ``raws`` (their types ``msgtypes``; None: all Imu) has a
     header stamp not zero: read by the fast path (a stamp not zero in ns is a (sec, nanosec) not
-    zero); when those are all zero, by rosbags' deserialisation of every one (the question is of
-    sec and nanosec)."""
-    stamps = _imu_columns([raw for _, _, raw in first], [c.msgtype for c, _, _ in first],
-                          r.typestore.fielddefs, r.deserialize, r.is2)[0]
-    return bool(stamps.any()) or any(m.header.stamp.sec or m.header.stamp.nanosec for m in
-                                     (r.deserialize(raw, c.msgtype) for c, _, raw in first))
+    zero); when those are all zero, by rosbags' deserialisation (``deserialize(raw, msgtype)``)
+    of every one (the question is of sec and nanosec)."""
+    stamps = _imu_columns(raws, msgtypes, fielddefs, deserialize, cdr)[0]
+    return bool(stamps.any()) or any(
+        m.header.stamp.sec or m.header.stamp.nanosec for m in
+        (deserialize(raw, m) for m, raw in zip(msgtypes or [IMU_MSGTYPE] * len(raws), raws)))
 
 
 def _imu_columns(raws, msgtypes, fielddefs, deserialize, cdr) -> tuple:
     """(header stamps in ns, angular velocity) of a chunk of raw messages (msgtypes None: all
-    Imu; raws a _Gathered block of the ROS 2 sqlite reader, too): the fast path, or rosbags'
+    Imu; raws a Gathered block, too): the fast path, or rosbags'
     deserialisation one by one."""
     def imu(raw):
         return deserialize(raw, IMU_MSGTYPE)
-    if isinstance(raws, _Gathered):
+    if isinstance(raws, Gathered):
         block = imu_block(raws.rows, fielddefs, cdr, imu, raws.at, raws.ends)
         raws = raws.messages() if block is None else raws
     else:
@@ -253,7 +301,7 @@ def _imu_columns(raws, msgtypes, fielddefs, deserialize, cdr) -> tuple:
 
 
 def _sqlite_files(r, conns, topic) -> list | None:
-    """[(.db3 file, topic ids, message count)] of an open AnyReader's sqlite storage, in the
+    """[(.db3 file, topic ids, message count, True: the count is sqlite's)] of an open AnyReader's sqlite storage, in the
     order rosbags reads its files; None (rosbags reads the messages then) for a ROS 1 bag, an
     MCAP or compressed bag, a topic of another type in a file, or counts that do not agree with
     rosbags' connections. Reads rosbags' storage objects (``storage``, ``storages``, ``path``,
@@ -271,7 +319,7 @@ def _sqlite_files(r, conns, topic) -> list | None:
         if any(c.msgtype != IMU_MSGTYPE or c.ext.serialization_format != "cdr" for c in mine):
             return None
         files.append((Path(s.path).absolute(), tuple(c.id for c in mine),
-                      sum(c.msgcount for c in mine)))
+                      sum(c.msgcount for c in mine), True))
         count += files[-1][2]
     if any(c.msgtype != IMU_MSGTYPE for c in conns) or count != sum(c.msgcount for c in conns):
         return None
@@ -283,10 +331,13 @@ def _sqlite_rows(files, chunk: int, fielddefs: dict):
     file's rows by timestamp, ties in row order (rosbags' ORDER BY timestamp, as the timestamp
     index holds them), the files one after another (as rosbags reads them). Through apsw, the
     sqlite binding rosbags itself reads with (opened as it does: read-only, immutable). A file
-    whose messages _sqlite_gathered takes yields _Gathered blocks; any other its rows, a few
-    thousand per fetch (fewer live row tuples for the garbage collector)."""
+    whose messages _sqlite_gathered takes yields Gathered blocks; any other its rows, a few
+    thousand per fetch (fewer live row tuples for the garbage collector). A file whose count is
+    metadata.yaml's (not checked: sqlite's) is counted before its rows are yielded: by the
+    gathering, or (read row by row) by a count of its rows; a count not metadata.yaml's raises
+    _Miscounted."""
     import apsw
-    for file, ids, count in files:
+    for file, ids, count, checked in files:
         if not ids:
             continue
         con = apsw.Connection(file.as_uri() + "?immutable=1",
@@ -297,9 +348,14 @@ def _sqlite_rows(files, chunk: int, fielddefs: dict):
             if gathered is not None:
                 received, rowids, rows, at = gathered
                 for lo in range(0, len(rowids), chunk):
-                    yield received[lo:lo + chunk], _Gathered(con, rowids[lo:lo + chunk],
+                    yield received[lo:lo + chunk], _gathered(con, rowids[lo:lo + chunk],
                                                              rows[lo:lo + chunk], at)
                 continue
+            held = (count if checked else
+                    con.execute(f"SELECT count(*) FROM messages WHERE {mine}", ids).fetchone()[0])
+            if held != count:
+                raise _Miscounted(f"metadata.yaml counts {count} messages of the topic, "
+                                  f"{file.name} holds {held}")
             rows = con.execute(f"SELECT timestamp, data FROM messages WHERE {mine} "
                                f"ORDER BY timestamp, id", ids)
             while True:
@@ -314,6 +370,103 @@ def _sqlite_rows(files, chunk: int, fielddefs: dict):
                 yield received, raws
         finally:
             con.close()
+
+
+class _Miscounted(Exception):
+    """A .db3 file holds another count of the topic's messages than its bag's metadata.yaml."""
+
+
+def _ros2_direct(bag: Path, chosen, store):
+    """(topic, [(.db3 file, topic ids, metadata.yaml's message count, False)], raw data of the
+    first 1000 messages in rosbags' order) of a plain ROS 2 sqlite bag directory, opened without
+    rosbags (no scan of its messages); ``chosen(imu topics)`` names the topic (or raises
+    ValueError), ``store`` is the typestore rosbags defaults to (ROS 2 Humble's).
+
+    What rosbags' opening gives, read where it lies without a scan: the topics, their types and
+    message counts from metadata.yaml (rosbags' own connections), the .db3 file's topic ids from
+    its topics table (matched to them as rosbags matches: name, type, serialization format,
+    QoS profiles, digest), the first messages through the timestamp index. The types are
+    ``store``'s: the bag's own definitions (which rosbags would read instead) must give
+    sensor_msgs/msg/Imu the RIHS01 hash of ``store``'s. None (rosbags opens the bag) for
+    anything else: not one uncompressed sqlite3 file, a metadata.yaml rosbags would refuse or
+    that is not read, a database schema or a topic row not as above, a definition of the Imu
+    type of another hash or of no known encoding, a topic of another type too."""
+    import apsw
+    from pathlib import PurePath
+
+    from rosbags.rosbag2 import ReaderError
+    from rosbags.rosbag2.metadata import parse_qos
+    from rosbags.rosbag2.reader import YAML     # the loader rosbags reads metadata.yaml with
+    try:
+        info = YAML(typ="safe").load((bag / "metadata.yaml").read_text())[
+            "rosbag2_bagfile_information"]
+        paths = info["relative_file_paths"]
+        mode = info.get("compression_mode") or ""
+        if (info["version"] > 9 or info["storage_identifier"] != "sqlite3" or len(paths) != 1
+                or mode.lower() not in ("", "none")):
+            return None
+        topics = [(x["topic_metadata"], int(x["message_count"]))
+                  for x in info["topics_with_message_count"]]
+        if any(m["serialization_format"] != "cdr" for m, _ in topics):
+            return None
+        file = (bag / PurePath(paths[0]).name).absolute()
+        imu = sorted({m["name"] for m, _ in topics if m["type"] == IMU_MSGTYPE})
+        qos = {id(m): parse_qos(m.get("offered_qos_profiles", [])) for m, _ in topics}
+    except Exception:                        # a metadata.yaml rosbags reports on, or refuses
+        return None
+    if file.suffix != ".db3" or not file.is_file():
+        return None
+    topic = chosen(imu)
+    mine = [(m, n) for m, n in topics if m["name"] == topic]
+    if any(m["type"] != IMU_MSGTYPE for m, _ in mine):
+        return None
+    digest = store.hash_rihs01(IMU_MSGTYPE)
+    try:
+        con = apsw.Connection(file.as_uri() + "?immutable=1",
+                              flags=apsw.SQLITE_OPEN_READONLY | apsw.SQLITE_OPEN_URI)
+    except apsw.Error:
+        return None
+    try:
+        tables = {name for name, in con.execute(
+            "SELECT name FROM sqlite_master WHERE type = 'table'")}
+        if not {"messages", "topics", "schema"} <= tables:
+            return None
+        schema = (con.execute("SELECT schema_version FROM schema").fetchone() or (-1,))[0]
+        if schema < 4 or "message_definitions" not in tables:
+            return None                      # older schemas: rosbags' opening
+        defs = {}
+        for name, encoding, known in con.execute(
+                "SELECT topic_type, encoding, type_description_hash FROM message_definitions "
+                "ORDER BY id"):
+            defs.setdefault(name, (encoding, known))
+        defined = {m["type"] for m, _ in topics} & set(defs)
+        if any(defs[t][0] not in ("ros2msg", "ros2idl") for t in defined):
+            return None
+        if defined and (defs.get(IMU_MSGTYPE, (None, None))[1] != digest or any(
+                m.get("type_description_hash", "") not in ("", digest) for m, _ in mine)):
+            return None                      # the bag's Imu may not be store's
+        ids = []
+        for cid, name, msgtype, fmt, profiles, known in con.execute(
+                "SELECT id, name, type, serialization_format, offered_qos_profiles, "
+                "type_description_hash FROM topics WHERE name = ?", (topic,)):
+            if msgtype != IMU_MSGTYPE or fmt != "cdr" or not any(
+                    qos[id(m)] == parse_qos(profiles) and (
+                        not known or not m.get("type_description_hash")
+                        or known == m["type_description_hash"]) for m, _ in mine):
+                return None                  # a row rosbags would not match to the topic
+            ids.append(cid)
+        if not ids:
+            return None
+        first = [raw for raw, in con.execute(
+            f"SELECT data FROM messages WHERE topic_id IN ({','.join('?' * len(ids))}) "
+            "ORDER BY timestamp, id LIMIT 1000", ids)]
+    except (apsw.Error, ReaderError, ValueError, TypeError, KeyError):
+        return None                          # a database or QoS profile rosbags reports on
+    finally:
+        con.close()
+    if not first:
+        raise ValueError(f"{bag}: topic {topic!r} holds no message")
+    return topic, [(file, tuple(ids), sum(n for _, n in mine), False)], first
 
 
 # the most bytes _sqlite_gathered holds of one file (a message's gathered bytes and 48 for its
@@ -364,26 +517,44 @@ def _sqlite_gathered(con, mine: str, ids, count: int, fielddefs: dict):
         return None
     if len(received) != n or len(rowids) != n or len(blob) != n * len(at):
         return None
+    rows = np.frombuffer(blob, dtype=np.uint8).reshape(n, len(at))
+    dt, di = np.diff(received), np.diff(rowids)
+    if ((dt > 0) | (dt == 0) & (di > 0)).all():
+        return received, rowids, rows, at        # already in (receive time, row id) order
     order = np.lexsort((rowids, received))
-    rows = np.frombuffer(blob, dtype=np.uint8).reshape(n, len(at))[order]
-    return received[order], rowids[order], rows, at
+    return received[order], rowids[order], rows[order], at
 
 
-class _Gathered:
+def _gathered(con, rowids, rows, at) -> Gathered:
     """A block of a .db3 file's messages as _sqlite_gathered gathers them: ``rows`` (n, k) uint8,
-    the bytes at ``at`` of each; ``ends`` the first and the last message in full (by row id);
-    messages() all of them, for the reading one by one."""
+    the bytes at ``at`` of each; its first and last message fetched in full (by row id), all of
+    them when read one by one."""
+    def data(rowid) -> bytes:
+        return con.execute("SELECT data FROM messages WHERE id = ?", (int(rowid),)).fetchone()[0]
+    return Gathered(rows, at, (data(rowids[0]), data(rowids[-1])),
+                    lambda: [data(r) for r in rowids.tolist()])
 
-    def __init__(self, con, rowids, rows, at):
-        self.con, self.rowids, self.rows, self.at = con, rowids, rows, at
-        self.ends = (self._data(rowids[0]), self._data(rowids[-1]))
 
-    def _data(self, rowid) -> bytes:
-        return self.con.execute("SELECT data FROM messages WHERE id = ?",
-                                (int(rowid),)).fetchone()[0]
+def _narrowing(types):
+    """narrow(raw) -> the offsets of the bytes imu_block reads of a ROS 1 message of raw's layout
+    (by ``types``' field definitions), or None: what batches gathers of a chunk's messages."""
+    last = [None, None]                      # (length, its string lengths' bytes), offsets
 
-    def messages(self) -> list:
-        return [self._data(r) for r in self.rowids.tolist()]
+    def narrow(raw):
+        if last[0] is not None and last[0][0] == len(raw) and all(
+                raw[o:o + 4] == v for o, v in last[0][1]):
+            return last[1]                   # the same string lengths: the same layout
+        layout = imu_layout(raw, types.fielddefs, False)
+        if layout is None:
+            return None
+        last[:] = (len(raw), [(o, raw[o:o + 4]) for o, _ in layout[1]]), imu_bytes(layout)
+        return last[1]
+    return narrow
+
+
+# compressed chunks of a ROS 1 bag decompressed ahead, in threads (bz2 costs some 9 times the
+# CSV read of the same data; two threads on two cores nearly halve it)
+_AHEAD = 2
 
 
 def _ros1_direct(bag: Path, chosen):
@@ -413,7 +584,7 @@ def _ros1_direct(bag: Path, chosen):
         if types.generate_msgdef(IMU_MSGTYPE)[1] != md5:
             return None
         plan = message_order(index, [c for c, *_ in mine])
-        head = next(batches(bag, index, plan, 1000), (None, None))[1]
+        head = next(batches(bag, index, plan, 1000, 0, _narrowing(types)), (None, None))[1]
         stamps = (None if head is None else
                   _imu_columns(head, None, types.fielddefs, types.deserialize_ros1, False)[0])
     except Exception:                        # Irregular, a definition rosbags refuses
