@@ -5,7 +5,7 @@
         [--range "300 deg/s"] [--bandwidth "100 Hz"] [--scale-factor-error "0.1 %"]
         [--accel-sensitivity "0.01 (deg/s)/g"] [--datasheet base.json]
         [--fit-window TMIN,TMAX | --fit-window bandwidth] [--ci 0.683] [--allow-turns]
-        [--time-unit U] [--topic T]
+        [--sinusoid needed|always|never] [--time-unit U] [--topic T]
         [--accel-columns A,B,C --accel-unit g|m/s^2 | --no-accel] RECORDING
 
 Reads RECORDING (recording.open_recording: .csv, .csv.gz, .npy, ROS bags), characterises it
@@ -39,7 +39,9 @@ The fit window is found from the data (where sigma*sqrt(tau) comes up to its whi
 plateau, above the sensor's filter); --fit-window TMIN,TMAX gives it, and --fit-window bandwidth
 starts it above a single-pole filter at the --bandwidth given (adev.fit_window.bandwidth_window:
 where that filter holds the ADEV 1 % low, 12.0 / bandwidth seconds; the gyro's bandwidth, so the
-accelerometer columns keep the window found from their data).
+accelerometer columns keep the window found from their data). --sinusoid says when the accepted
+model may hold IEEE 952's sinusoid, a spectral line beside the noise (adev.noise_models): only
+when no noise model describes the curve (needed, the default), always beside them, or never.
 
 The same code characterises every recording of a lot (report.fleet_command, `make fleet`): the flags are
 parsed by ``parser`` in both, and ``characterise_file`` does the work of one recording.
@@ -158,6 +160,10 @@ def parser() -> argparse.ArgumentParser:
                     help="TMIN,TMAX of the fit, s; or 'bandwidth': above a single-pole filter "
                     "at --bandwidth")
     ap.add_argument("--ci", type=float, default=None, help="confidence level (default 0.683)")
+    ap.add_argument("--sinusoid", default="needed", choices=("needed", "always", "never"),
+                    help="when the accepted model may hold a sinusoid (a spectral line, IEEE "
+                    "952 C.8): only when no noise model describes the curve (default), always, "
+                    "never")
     ap.add_argument("--allow-turns", action="store_true",
                     help="characterise a record in which a turn is detected (reported)")
     ap.add_argument("--time-unit", default=None, help="s, ms, us, ns of integer time stamps")
@@ -271,7 +277,7 @@ def characterise_file(args: argparse.Namespace, *, progress: "bool | None" = Non
         log(f"characterise: {len(rec.segments)} segments (samples "
             + ", ".join(f"{s.start}..{s.start + s.n_samples - 1}" for s in rec.segments)
             + "): characterised together, each segment's ADEV combined per tau by its edf")
-    kw = {} if args.ci is None else {"ci": args.ci}
+    kw = {"sinusoid": args.sinusoid, **({} if args.ci is None else {"ci": args.ci})}
     result = characterise(rec, fit_window_s=_window(args.fit_window), bandwidth_hz=bandwidth_hz,
                           progress=progress, **kw)
     name = args.name or recording_stem(path)
