@@ -97,7 +97,7 @@ CANDIDATE_MODELS = (
 # a spectral line beside the noise: the noise models above that can sit under it
 SINUSOID_MODELS = (
     (_N, SIN), (_N, SIN, _B), (_N, SIN, _K), (_N, SIN, _B, _K), (_N, SIN, GM),
-    (_N, SIN, _K, _R), (_N, SIN, _B, _K, _R), (_N, SIN, GM, _K),
+    (_N, SIN, _K, _R), (_N, SIN, _B, _K, _R), (_N, SIN, _B, GM), (_N, SIN, GM, _K),
 )
 # when select_model tries SINUSOID_MODELS: "needed" (only when no noise model describes the
 # curve: a line is a deterministic signal, not a noise, and is not invoked while noise alone
@@ -227,8 +227,10 @@ def component_avar(component: str, taus_s, params) -> np.ndarray:
     t = np.asarray(taus_s, dtype=float)
     if component not in COMPONENTS:
         raise ValueError(f"component: unknown {component!r}; allowed: {', '.join(COMPONENTS)}")
-    if component in (GM, SIN):
-        return float(params[0]) ** 2 * _unit_shape(component, t, float(params[1]))
+    if component == GM:
+        return gauss_markov_avar(t, params[0], params[1])
+    if component == SIN:
+        return sinusoid_avar(t, params[0], params[1])
     return float(params[0]) ** 2 * _power_shape(component, t)
 
 
@@ -317,7 +319,10 @@ def _parts(model, t, theta) -> list:
     parts, k = [], 0
     for c in model:
         if c in (GM, SIN):
-            parts.append(math.exp(theta[k]) * _unit_shape(c, t, math.exp(theta[k + 1])))
+            # the coefficient squared as exp(theta), its root passed on (the GM term's rounding
+            # as it always was)
+            parts.append(component_avar(c, t, (math.sqrt(math.exp(theta[k])),
+                                                math.exp(theta[k + 1]))))
             k += 2
         else:
             parts.append(math.exp(theta[k]) * _power_shape(c, t))
