@@ -153,16 +153,21 @@ def _deserialised(path):
     return t, received, w, raws, fielddefs, cdr, by_raw
 
 
-def _counting_fast_path(monkeypatch):
-    """Patch bags.imu_block to record, chunk by chunk, whether the fast path read it."""
-    fast, read = [], bags.imu_block
+def _answered(monkeypatch, name):
+    """Patch bags.<name> to record, call by call, whether it gave an answer (not None)."""
+    calls, real = [], getattr(bags, name)
 
     def counted(*args):
-        block = read(*args)
-        fast.append(block is not None)
-        return block
-    monkeypatch.setattr(bags, "imu_block", counted)
-    return fast
+        out = real(*args)
+        calls.append(out is not None)
+        return out
+    monkeypatch.setattr(bags, name, counted)
+    return calls
+
+
+def _counting_fast_path(monkeypatch):
+    """Record, chunk by chunk, whether the fast path (bags.imu_block) read it."""
+    return _answered(monkeypatch, "imu_block")
 
 
 def _bag_data(n, seed):
@@ -294,16 +299,8 @@ def _direct_and_rosbags(monkeypatch, path, chunk, **kw):
 
 
 def _opened_directly(monkeypatch):
-    """Patch bags._ros2_direct to record, call by call, whether it opened the bag (rosbags
-    not opened)."""
-    opened, direct = [], bags._ros2_direct
-
-    def counted(*args):
-        out = direct(*args)
-        opened.append(out is not None)
-        return out
-    monkeypatch.setattr(bags, "_ros2_direct", counted)
-    return opened
+    """Record, call by call, whether bags._ros2_direct opened the bag (rosbags not opened)."""
+    return _answered(monkeypatch, "_ros2_direct")
 
 
 def _equal_to_rosbags(direct, ref, n):

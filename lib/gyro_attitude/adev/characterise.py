@@ -82,7 +82,7 @@ from .curve import (ONE_SIGMA_CI, AdevCurve, greenhall_edf, interval_factors, ln
 from .fit import fit_terms, local_slopes
 from .fit_window import FitWindow, bandwidth_window, find_fit_window
 from .model_reading import ModelReading, given_window, read_model, z_of
-from .noise_models import SINUSOID_CHOICES
+from .noise_models import check_sinusoid
 from .record_pass import (ArraySource, CombinedSegments, as_source, one_pass, recording_notes,
                           segments_pass)
 from .streaming import DECIMATED_POINTS, EXACT_MAX_M
@@ -595,9 +595,7 @@ def characterise(recording, fs_hz: float | None = None, *, ci: float = ONE_SIGMA
     True
     """
     ci = check_open_unit("ci", ci)
-    if sinusoid not in SINUSOID_CHOICES:
-        raise ValueError(f"sinusoid: must be one of {', '.join(SINUSOID_CHOICES)}, got "
-                         f"{sinusoid!r}")
+    check_sinusoid(sinusoid)
     if bandwidth_hz is not None:
         bandwidth_hz = check_positive("bandwidth_hz", bandwidth_hz)
         if fit_window_s is not None:

@@ -22,15 +22,17 @@ The sinusoid is a rate Omega0 sin(2 pi f0 t + phi) (IEEE Std 952-1997 Annex C.8,
 line of amplitude Omega0 at f0: a vibration, a pump, a fan, a ripple in the supply): its Allan
 variance rises as (pi f0 tau)^2 Omega0^2 well below tau = 1 / f0, peaks with the deviation
 0.725 Omega0 at tau = 0.371 / f0 (x = pi f0 tau = 1.166, where tan x = 2 x), is zero at every
-multiple of 1 / f0 and falls as Omega0^2 / (pi f0 tau)^2 between them. It is not noise: it is tried only
-when the noise terms cannot describe the curve (select_model's ``sinusoid``), and a model that
-has it names the line.
+multiple of 1 / f0 and falls as Omega0^2 / (pi f0 tau)^2 between them. It is not noise: it is
+tried only when the noise terms cannot describe the curve (select_model's ``sinusoid``), and a
+model that has it names the line.
 
 The fit (fit_model) is weighted least squares on ln AVAR as adev.fit.fit_terms does it:
 minimise sum_i (ln AVAR_hat_i - o_i - ln M_i(theta))^2 / sd_i^2 with o_i, sd_i the mean offset
 and std of ln of a chi-square estimate with the point's edf, theta the logs of the coefficients
-squared (and of the correlation times), Levenberg-Marquardt (scipy.optimize.least_squares)
-from the best of a grid of correlation times. Each parameter's std is bounded as fit_terms
+squared (and of the correlation times and frequencies), Levenberg-Marquardt
+(scipy.optimize.least_squares) from the best of a grid of correlation times (for a sinusoid
+from the best three of a finer grid of its frequency, each start a linear fit reweighted by its
+own model). Each parameter's std is bounded as fit_terms
 bounds it, by Minkowski's inequality on the linearised sensitivity to the points (an upper bound
 whatever the correlation of the overlapping ADEV points), then widened by sqrt(chi2 / dof)
 where that exceeds 1 (the residuals say the points scatter more than their edf allows).
@@ -50,8 +52,8 @@ API
 ---
 GM, SIN, COMPONENTS, PARAMETERS_PER_COMPONENT, CANDIDATE_MODELS, SINUSOID_MODELS
     The component names and the models tried (the noise models; with a sinusoid).
-SINUSOID_CHOICES
-    When select_model tries the sinusoid's models.
+SINUSOID_CHOICES, check_sinusoid
+    When select_model tries the sinusoid's models; the check of that choice.
 MAX_REL_SIGMA, MAX_REL_SIGMA_TIME, MIN_SHARE, MAX_CHI2_PER_DOF
     The rules.
 gauss_markov_avar, sinusoid_avar, component_avar
@@ -73,8 +75,8 @@ from ..units import DEG, RAD
 from .terms import TERMS, term_avar_shapes
 
 __all__ = ["GM", "SIN", "COMPONENTS", "PARAMETERS_PER_COMPONENT", "CANDIDATE_MODELS",
-           "SINUSOID_MODELS", "SINUSOID_CHOICES", "MAX_REL_SIGMA", "MAX_REL_SIGMA_TIME",
-           "MIN_SHARE", "MAX_CHI2_PER_DOF", "gauss_markov_avar", "sinusoid_avar", "component_avar",
+           "SINUSOID_MODELS", "SINUSOID_CHOICES", "check_sinusoid", "MAX_REL_SIGMA",
+           "MAX_REL_SIGMA_TIME", "MIN_SHARE", "MAX_CHI2_PER_DOF", "gauss_markov_avar", "sinusoid_avar", "component_avar",
            "ModelFit", "fit_model", "ModelSelection", "select_model", "model_label"]
 
 GM = "gauss_markov"
@@ -201,16 +203,6 @@ def sinusoid_avar(taus_s, amplitude, frequency_hz) -> np.ndarray:
 
 def _power_shape(term: str, t: np.ndarray) -> np.ndarray:
     return term_avar_shapes(t, (term,))[term]
-
-
-def _unit_shape(component: str, t: np.ndarray, time_or_freq: float) -> np.ndarray:
-    """A component's Allan variance per unit coefficient squared (for GM and SIN at the given
-    correlation time or frequency; for a power law its shape)."""
-    if component == GM:
-        return gauss_markov_avar(t, 1.0, time_or_freq)
-    if component == SIN:
-        return sinusoid_avar(t, 1.0, time_or_freq)
-    return _power_shape(component, t)
 
 
 def component_avar(component: str, taus_s, params) -> np.ndarray:
@@ -346,7 +338,7 @@ def _start(model, t, v, w, times):
     cols, k = [], 0
     for c in model:
         if c in (GM, SIN):
-            cols.append(_unit_shape(c, t, times[k]))
+            cols.append(component_avar(c, t, (1.0, times[k])))
             k += 1
         else:
             cols.append(_power_shape(c, t))
@@ -570,6 +562,18 @@ class ModelSelection:
     reason: str
 
 
+def check_sinusoid(sinusoid) -> str:
+    """``sinusoid`` checked to be one of SINUSOID_CHOICES, or a ValueError naming it.
+
+    >>> check_sinusoid("needed")
+    'needed'
+    """
+    if sinusoid not in SINUSOID_CHOICES:
+        raise ValueError(f"sinusoid: must be one of {', '.join(SINUSOID_CHOICES)}, got "
+                         f"{sinusoid!r}")
+    return sinusoid
+
+
 def select_model(taus_s, adev_dps, edf, window_s, candidates=CANDIDATE_MODELS,
                  sinusoid: str = "needed") -> ModelSelection:
     """Fit every candidate over the window; accept the simplest that describes the curve.
@@ -602,9 +606,7 @@ def select_model(taus_s, adev_dps, edf, window_s, candidates=CANDIDATE_MODELS,
     >>> sel.accepted.label, round(sel.accepted.params[0][0], 3)
     ('N', 0.01)
     """
-    if sinusoid not in SINUSOID_CHOICES:
-        raise ValueError(f"sinusoid: must be one of {', '.join(SINUSOID_CHOICES)}, got "
-                         f"{sinusoid!r}")
+    check_sinusoid(sinusoid)
     t = np.asarray(taus_s, dtype=float)
     n_in = int(np.sum((t >= window_s[0] * (1 - 1e-12)) & (t <= window_s[1] * (1 + 1e-12))))
 
